@@ -1,0 +1,232 @@
+#ifndef impinge_core_parameters_h
+#define impinge_core_parameters_h
+
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <impinge/core/types.h>
+
+#include <set>
+#include <string>
+#include <vector>
+
+namespace impinge
+{
+  /**
+   * All run-time parameters. One struct per subsection of the .prm file; each
+   * struct declares its own entries (with pattern, default and a documentation
+   * string that names the unit) and parses them back. Nothing outside this file
+   * reads the ParameterHandler. The reference of every entry is in
+   * doc/parameters.md and is printed by `impinge --print-parameters`.
+   */
+  namespace Parameters
+  {
+    /** Subsection "Geometry": the seed's layout of a fluid box above a solid
+     * box, or a mesh file. */
+    struct Geometry
+    {
+      CoordinateSystem coordinate_system = CoordinateSystem::axisymmetric;
+      double           width             = 2.0e-3; ///< r (or x) extent W [m]
+      double           fluid_height      = 1.0e-3; ///< H_f [m]
+      double           solid_height      = 2.5e-3; ///< H_s [m]
+      bool             with_fluid        = true;
+      bool             with_solid        = true;
+      double           coarse_cell_size  = 5.0e-4; ///< edge of coarse cells [m]
+      std::string      mesh_file;                   ///< gmsh .msh, or empty
+
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Subsection "Finite elements": polynomial degrees of the four fields. */
+    struct FiniteElements
+    {
+      unsigned int velocity_degree     = 2;
+      unsigned int displacement_degree = 2;
+      unsigned int pressure_degree     = 1;
+      unsigned int phase_field_degree  = 1;
+
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Subsection "Solid": St. Venant-Kirchhoff material data. */
+    struct Solid
+    {
+      double density         = 4430.;    ///< rho_s [kg/m^3]
+      double youngs_modulus  = 113.8e9;  ///< E [Pa]
+      double poisson_ratio   = 0.342;    ///< nu [-]
+
+      double lambda() const;
+      double mu() const;
+      double p_wave_speed() const; ///< c_P = sqrt((lambda + 2 mu)/rho) [m/s]
+      double s_wave_speed() const; ///< c_S = sqrt(mu/rho) [m/s]
+
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Subsection "Physics": body force and reference scales. */
+    struct Physics
+    {
+      dealii::Tensor<1, dim> gravity;              ///< [m/s^2]
+      double reference_length   = 250e-6;          ///< R [m], for r*, t*
+      double reference_velocity = 100.;            ///< V0 [m/s], for t*, V*
+      double reference_pressure = 143e6;           ///< p_wh [Pa], for p*
+
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Subsection "Time stepping". */
+    struct TimeStepping
+    {
+      TimeScheme   scheme        = TimeScheme::energy_conserving;
+      double       theta         = 0.5;   ///< [-], theta scheme only
+      double       time_step     = 1e-9;  ///< dt [s]
+      double       end_time      = 1e-7;  ///< [s]
+      unsigned int max_steps     = 1000000;
+      bool         quasi_static  = false; ///< drop the inertia term
+
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Subsection "Newton". */
+    struct Newton
+    {
+      double       relative_residual_tolerance = 1e-10;
+      double       absolute_residual_tolerance = 1e-14;
+      double       update_tolerance            = 1e-10; ///< relative to |x|
+      unsigned int max_iterations              = 20;
+      bool         line_search                 = true;
+      unsigned int max_line_search_steps       = 6;
+
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Subsection "Linear solver". */
+    struct LinearSolver
+    {
+      std::string  method             = "fgmres"; ///< fgmres|gmres|bicgstab|direct
+      std::string  direct_solver      = "klu";    ///< klu|mumps|umfpack
+      double       relative_tolerance = 1e-8;
+      unsigned int max_iterations     = 1000;
+      unsigned int gmres_restart      = 100;
+      double       amg_threshold      = 0.02;
+      unsigned int amg_smoother_sweeps = 2;
+
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** A box of the (x,y) plane, refined to at least the given level. */
+    struct RefinementRegion
+    {
+      dealii::Point<dim> lower, upper;
+      unsigned int       level;
+    };
+
+    /** Subsection "Mesh refinement". */
+    struct Refinement
+    {
+      unsigned int initial_global_refinements = 2;
+      unsigned int min_level                  = 0;
+      unsigned int max_level                  = 6;
+      double       refine_fraction            = 0.3;
+      double       coarsen_fraction           = 0.05;
+      unsigned int interval                   = 0; ///< steps; 0: never
+      std::string  kelly_field                = "displacement";
+      std::vector<RefinementRegion> regions;
+
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** A vector-valued function of (x, y, t) read from the .prm. */
+    struct VectorFunction
+    {
+      std::string expression; ///< dim expressions separated by ';'
+      std::string constants;  ///< name=value, comma separated
+
+      static void declare_parameters(dealii::ParameterHandler &prm,
+                                     const std::string &default_expression);
+      void        parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Subsection "Boundary conditions": boundary ids sorted by kind. */
+    struct BoundaryConditions
+    {
+      std::set<dealii::types::boundary_id> fixed;
+      std::set<dealii::types::boundary_id> roller;
+      std::set<dealii::types::boundary_id> absorbing;
+      std::set<dealii::types::boundary_id> traction;
+      std::set<dealii::types::boundary_id> prescribed;
+      VectorFunction                       traction_function;     ///< [Pa]
+      VectorFunction                       displacement_function; ///< [m]
+      VectorFunction                       velocity_function;     ///< [m/s]
+
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Subsection "Initial conditions". */
+    struct InitialConditions
+    {
+      VectorFunction displacement; ///< [m]
+      VectorFunction velocity;     ///< [m/s]
+
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Subsection "Output". */
+    struct Output
+    {
+      std::string  directory      = "output";
+      unsigned int step_interval  = 0;  ///< write VTU every N steps; 0: off
+      double       time_interval  = 0.; ///< write VTU every T [s]; 0: off
+      std::string  summary_file;        ///< physics summary, or empty
+      bool         progress       = true;
+
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Everything, with the name of the file it came from. */
+    struct All
+    {
+      std::string        input_file;
+      Geometry           geometry;
+      FiniteElements     finite_elements;
+      Solid              solid;
+      Physics            physics;
+      TimeStepping       time_stepping;
+      Newton             newton;
+      LinearSolver       linear_solver;
+      Refinement         refinement;
+      BoundaryConditions boundary_conditions;
+      InitialConditions  initial_conditions;
+      Output             output;
+
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm);
+
+      /** Declare, read @p file and parse it. Throws ExcInvalidInput with a
+       * message naming the file and the entry on any error. */
+      void read(const std::string &file, dealii::ParameterHandler &prm);
+      /** Same from a string (used by the tests). */
+      void read_from_string(const std::string &text,
+                            dealii::ParameterHandler &prm);
+
+    private:
+      /** Checks that involve more than one entry. */
+      void check_consistency() const;
+    };
+  } // namespace Parameters
+} // namespace impinge
+
+#endif

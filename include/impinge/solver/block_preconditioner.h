@@ -1,0 +1,76 @@
+#ifndef impinge_solver_block_preconditioner_h
+#define impinge_solver_block_preconditioner_h
+
+#include <deal.II/lac/trilinos_block_sparse_matrix.h>
+#include <deal.II/lac/trilinos_parallel_block_vector.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+
+#include <impinge/core/parameters.h>
+
+#include <Epetra_MultiVector.h>
+
+#include <memory>
+
+namespace impinge
+{
+  /**
+   * Block-triangular preconditioner for the (v, u, p, phi) Newton system
+   * (doc/solver.md).
+   *
+   * Dynamic runs: the kinematic rows are rho M (u/dt - theta v), the momentum
+   * rows rho M v/dt + theta K u + ..., with the same consistent mass M. Then
+   * A_uv A_vv^{-1} = -theta dt I exactly, so the Schur complement of the
+   * velocity block is S = A_uu + theta dt A_vu: an elasticity operator
+   * rho M/dt + theta^2 dt K, which ML AMG with rigid-body near-null-space modes
+   * handles with iteration counts independent of the mesh. The preconditioner
+   * is the lower block triangle [[A_vv, 0], [A_uv, S]]: with exact inner
+   * solves FGMRES would converge in two iterations.
+   *
+   * Quasi-static runs: the momentum rows hold K only; u is obtained from the
+   * momentum rows (AMG on K) and v from the kinematic rows (AMG on the mass).
+   *
+   * The pressure and phase-field rows, trivial in solid cells, get Jacobi.
+   */
+  class BlockPreconditioner
+  {
+  public:
+    using BlockVector = dealii::TrilinosWrappers::MPI::BlockVector;
+    using BlockMatrix = dealii::TrilinosWrappers::BlockSparseMatrix;
+
+    /**
+     * @param rigid_body_modes  three near-null-space vectors (translations
+     *        and the in-plane rotation) on the locally owned rows of the
+     *        displacement block.
+     * @param velocity_components  for each locally owned row of the velocity
+     *        (and displacement) block, the vector component it belongs to.
+     */
+    BlockPreconditioner(const BlockMatrix                     &J,
+                        double                                 theta_dt,
+                        bool                                   quasi_static,
+                        const Parameters::LinearSolver        &parameters,
+                        const Epetra_MultiVector              &rigid_body_modes,
+                        const std::vector<std::vector<bool>>  &constant_modes);
+
+    void vmult(BlockVector &dst, const BlockVector &src) const;
+
+  private:
+    void build_amg(dealii::TrilinosWrappers::PreconditionAMG &amg,
+                   const dealii::TrilinosWrappers::SparseMatrix &A,
+                   bool with_rigid_body_modes) const;
+
+    const BlockMatrix                    &J;
+    const bool                            quasi_static;
+    const Parameters::LinearSolver       &parameters;
+    const Epetra_MultiVector             &rigid_body_modes;
+    const std::vector<std::vector<bool>> &constant_modes;
+
+    /** S (dynamic) or the positive mass -A_uv (quasi-static). */
+    dealii::TrilinosWrappers::SparseMatrix     auxiliary;
+    dealii::TrilinosWrappers::PreconditionAMG  amg_first, amg_second;
+    dealii::TrilinosWrappers::PreconditionJacobi jacobi_p, jacobi_phi;
+    mutable dealii::TrilinosWrappers::MPI::Vector tmp;
+  };
+} // namespace impinge
+
+#endif

@@ -1,0 +1,172 @@
+#ifndef impinge_solver_simulator_h
+#define impinge_solver_simulator_h
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/function.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/timer.h>
+
+#include <deal.II/distributed/tria.h>
+
+#include <deal.II/dofs/dof_handler.h>
+
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q.h>
+
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_block_sparse_matrix.h>
+#include <deal.II/lac/trilinos_parallel_block_vector.h>
+
+#include <impinge/core/parameters.h>
+#include <impinge/postprocess/statistics.h>
+
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+class Epetra_MultiVector;
+
+namespace impinge
+{
+  class BlockPreconditioner;
+
+  /**
+   * The time loop, the Newton solver and the data of one run: one
+   * p4est-distributed mesh of the whole domain, one FESystem (v, u, p, phi)
+   * with block-ordered DoFs, Trilinos block matrices and vectors. Assembly
+   * (assembly.cc), the linear solvers (linear_solver.cc), mesh adaptation
+   * (refinement.cc) and output (postprocess/) are members implemented in
+   * their own translation units.
+   */
+  class Simulator
+  {
+  public:
+    using BlockVector = dealii::TrilinosWrappers::MPI::BlockVector;
+    using BlockMatrix = dealii::TrilinosWrappers::BlockSparseMatrix;
+
+    Simulator(const Parameters::All &parameters, MPI_Comm communicator);
+    ~Simulator();
+
+    /** Mesh, DoFs, initial conditions; creates the output folder. */
+    void setup();
+
+    /** Run the time loop to the end time (calls setup() if needed). */
+    void run();
+
+    /**
+     * A body force per unit reference volume [N/m^3] (dim components, may
+     * depend on time), added to rho_s g. Used by manufactured solutions.
+     */
+    void set_body_force(std::shared_ptr<dealii::Function<dim>> force);
+
+    /** Solve one time step of size dt; returns false if Newton failed. */
+    bool do_time_step(double dt);
+
+    /** @name Access for tests and postprocessing. */
+    /** @{ */
+    const dealii::DoFHandler<dim> &dof_handler() const { return dofs; }
+    const BlockVector &solution() const { return current; }
+    double time() const { return current_time; }
+    const RunStatistics &statistics() const { return stats; }
+    const Parameters::All &parameters() const { return prm; }
+    /** @} */
+
+    /**
+     * Integrals over the solid of the current state: kinetic and elastic
+     * energy [J] (per unit depth in planar), volume-averaged Cauchy stress
+     * [Pa], maxima of von Mises stress [Pa] and |u| [m].
+     */
+    StepQuantities compute_step_quantities() const;
+
+  private:
+    // --- setup (simulator.cc)
+    void setup_dofs();
+    void make_constraints(double t);
+    void apply_initial_conditions();
+
+    // --- assembly (assembly.cc)
+    /** Assemble -R(x) into system_rhs and, if requested, J = dR/dx into
+     * system_matrix, for the step t_old -> t_old + dt. Returns |R|. */
+    double assemble(bool with_matrix, double dt);
+    /** Boundary power terms of the step (external work, absorbed power). */
+    void   integrate_boundary_power(double dt, double &external_power,
+                                    double &absorbed_power) const;
+
+    // --- linear solver (linear_solver.cc)
+    /** Solve J dx = -R; returns the Krylov iterations (0 for direct). */
+    unsigned int solve_linear_system(double dt, BlockVector &update);
+    /** Near-null-space vectors of the displacement block for ML. */
+    void         setup_null_space();
+    /** Copy of the block Jacobian into one matrix for the direct solvers. */
+    void         copy_to_monolithic();
+
+    // --- refinement (refinement.cc)
+    void refine_regions();
+    void adapt_mesh();
+
+    // --- output (postprocess/output.cc)
+    void open_output();
+    void write_time_series_row();
+    void write_vtu();
+    void write_summary() const;
+    void print_progress(double wall_seconds_this_step) const;
+
+    const Parameters::All &prm;
+    MPI_Comm               mpi_communicator;
+    dealii::ConditionalOStream pcout;
+    mutable dealii::TimerOutput timer;
+
+    dealii::parallel::distributed::Triangulation<dim> triangulation;
+    dealii::MappingQ<dim>                            mapping;
+    dealii::FESystem<dim>                            fe;
+    dealii::DoFHandler<dim>                          dofs;
+
+    std::vector<dealii::IndexSet> owned_partitioning;
+    std::vector<dealii::IndexSet> relevant_partitioning;
+    dealii::IndexSet              locally_owned;
+    dealii::IndexSet              locally_relevant;
+
+    /** Hanging nodes and Dirichlet values at the new time. */
+    dealii::AffineConstraints<double> constraints;
+    /** Hanging nodes and homogeneous Dirichlet rows: Newton updates. */
+    dealii::AffineConstraints<double> newton_constraints;
+
+    BlockMatrix system_matrix;
+    BlockVector system_rhs;
+    BlockVector current;     ///< ghosted x_{n+1} (Newton iterate)
+    BlockVector old;         ///< ghosted x_n
+    BlockVector owned_work;  ///< owned scratch vector
+
+    // Linear solver data.
+    std::unique_ptr<BlockPreconditioner>    preconditioner;
+    bool                                    preconditioner_is_current = false;
+    std::unique_ptr<Epetra_MultiVector>     rigid_body_modes;
+    std::vector<std::vector<bool>>          constant_modes;
+    dealii::TrilinosWrappers::SparseMatrix  monolithic_matrix;
+
+    std::shared_ptr<dealii::Function<dim>> body_force;
+    std::unique_ptr<dealii::Function<dim>> traction;
+    std::unique_ptr<dealii::Function<dim>> dirichlet; ///< (v, u, p, phi)
+
+    double       current_time = 0.;
+    double       current_dt   = 0.;
+    unsigned int step_number  = 0;
+    unsigned int output_count = 0;
+    double       next_output_time = 0.;
+    bool         is_set_up    = false;
+
+    RunStatistics stats;
+    std::vector<std::pair<double, std::string>> pvd_records;
+    std::unique_ptr<std::ofstream> time_series;
+
+    // Per-step counters.
+    unsigned int newton_iterations = 0;
+    double       reference_residual = 0.; ///< largest initial |R| so far
+    unsigned int linear_iterations = 0;
+  };
+} // namespace impinge
+
+#endif

@@ -1,0 +1,865 @@
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
+
+#include <deal.II/lac/vector.h>
+
+#include <impinge/core/parameters.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace impinge
+{
+  namespace Parameters
+  {
+    using namespace dealii;
+
+    namespace
+    {
+      /** Parse a comma separated list of boundary ids. */
+      std::set<types::boundary_id>
+      parse_ids(const std::string &text)
+      {
+        std::set<types::boundary_id> ids;
+        for (const auto &s : Utilities::split_string_list(text, ','))
+          ids.insert(static_cast<types::boundary_id>(Utilities::string_to_int(s)));
+        return ids;
+      }
+
+      /** Throw an input error naming the entry. */
+      [[noreturn]] void
+      input_error(const std::string &entry, const std::string &what)
+      {
+        throw ExcInvalidInput("The entry <" + entry + "> " + what);
+      }
+
+      const std::string id_list_pattern_doc =
+        " Comma separated boundary ids (see doc/geometry.md).";
+    } // namespace
+
+
+    // ------------------------------------------------------------ Geometry
+    void
+    Geometry::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Geometry");
+      prm.declare_entry("Coordinate system",
+                        "axisymmetric",
+                        Patterns::Selection("planar|axisymmetric"),
+                        "planar: plane strain / planar flow in (x, y); "
+                        "axisymmetric: (r, z) = (x, y), integrals carry "
+                        "2 pi r, hoop terms active.");
+      prm.declare_entry("Width",
+                        "2e-3",
+                        Patterns::Double(0., 1e3),
+                        "Radial (or x) extent W of both boxes [m]. Seed: 8R.");
+      prm.declare_entry("Fluid height",
+                        "1e-3",
+                        Patterns::Double(0., 1e3),
+                        "Height H_f of the fluid box z in [0, H_f] [m]. "
+                        "Seed: 4R.");
+      prm.declare_entry("Solid height",
+                        "2.5e-3",
+                        Patterns::Double(0., 1e3),
+                        "Height H_s of the solid box z in [-H_s, 0] [m]. "
+                        "Seed: 10R.");
+      prm.declare_entry("Fluid region",
+                        "true",
+                        Patterns::Bool(),
+                        "Mesh the fluid box (material id 0).");
+      prm.declare_entry("Solid region",
+                        "true",
+                        Patterns::Bool(),
+                        "Mesh the solid box (material id 1).");
+      prm.declare_entry("Coarse cell size",
+                        "5e-4",
+                        Patterns::Double(0., 1e3),
+                        "Edge length of the coarse cells before refinement "
+                        "[m]; the box sides are rounded to a whole number of "
+                        "cells.");
+      prm.declare_entry("Mesh file",
+                        "",
+                        Patterns::Anything(),
+                        "A gmsh .msh file (path relative to the working "
+                        "directory) with material ids 0 (fluid) / 1 (solid) "
+                        "as physical surface tags and boundary ids as physical "
+                        "line tags. Empty: generate the box layout.");
+      prm.leave_subsection();
+    }
+
+    void
+    Geometry::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Geometry");
+      coordinate_system = prm.get("Coordinate system") == "planar" ?
+                            CoordinateSystem::planar :
+                            CoordinateSystem::axisymmetric;
+      width            = prm.get_double("Width");
+      fluid_height     = prm.get_double("Fluid height");
+      solid_height     = prm.get_double("Solid height");
+      with_fluid       = prm.get_bool("Fluid region");
+      with_solid       = prm.get_bool("Solid region");
+      coarse_cell_size = prm.get_double("Coarse cell size");
+      mesh_file        = prm.get("Mesh file");
+      prm.leave_subsection();
+
+      if (mesh_file.empty())
+        {
+          if (!with_fluid && !with_solid)
+            input_error("Geometry/Solid region",
+                        "and <Geometry/Fluid region> are both false: there "
+                        "is nothing to mesh.");
+          if (width <= 0.)
+            input_error("Geometry/Width", "must be positive.");
+          if (with_solid && solid_height <= 0.)
+            input_error("Geometry/Solid height", "must be positive.");
+          if (with_fluid && fluid_height <= 0.)
+            input_error("Geometry/Fluid height", "must be positive.");
+          if (coarse_cell_size <= 0.)
+            input_error("Geometry/Coarse cell size", "must be positive.");
+        }
+      else if (!std::ifstream(mesh_file))
+        input_error("Geometry/Mesh file",
+                    "names the file '" + mesh_file +
+                      "', which cannot be opened.");
+    }
+
+
+    // ------------------------------------------------------ FiniteElements
+    void
+    FiniteElements::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Finite elements");
+      prm.declare_entry("Velocity degree",
+                        "2",
+                        Patterns::Integer(1, 4),
+                        "Degree k of the continuous Q_k velocity [-].");
+      prm.declare_entry("Displacement degree",
+                        "2",
+                        Patterns::Integer(1, 4),
+                        "Degree of the continuous displacement (solid "
+                        "displacement and mesh displacement) [-].");
+      prm.declare_entry("Pressure degree",
+                        "1",
+                        Patterns::Integer(1, 3),
+                        "Degree of the continuous pressure [-].");
+      prm.declare_entry("Phase field degree",
+                        "1",
+                        Patterns::Integer(1, 3),
+                        "Degree of the continuous phase field [-].");
+      prm.leave_subsection();
+    }
+
+    void
+    FiniteElements::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Finite elements");
+      velocity_degree     = prm.get_integer("Velocity degree");
+      displacement_degree = prm.get_integer("Displacement degree");
+      pressure_degree     = prm.get_integer("Pressure degree");
+      phase_field_degree  = prm.get_integer("Phase field degree");
+      prm.leave_subsection();
+      if (velocity_degree != displacement_degree)
+        input_error("Finite elements/Velocity degree",
+                    "must equal <Displacement degree>: the kinematic "
+                    "equation du/dt = v is posed in one space.");
+    }
+
+
+    // --------------------------------------------------------------- Solid
+    void
+    Solid::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Solid");
+      prm.declare_entry("Density",
+                        "4430",
+                        Patterns::Double(0.),
+                        "Reference density rho_s [kg/m^3] (Ti-6Al-4V).");
+      prm.declare_entry("Young's modulus",
+                        "113.8e9",
+                        Patterns::Double(0.),
+                        "Young's modulus E [Pa] (Ti-6Al-4V).");
+      prm.declare_entry("Poisson ratio",
+                        "0.342",
+                        Patterns::Double(-1., 0.5),
+                        "Poisson ratio nu [-], in (-1, 0.5).");
+      prm.leave_subsection();
+    }
+
+    void
+    Solid::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Solid");
+      density        = prm.get_double("Density");
+      youngs_modulus = prm.get_double("Young's modulus");
+      poisson_ratio  = prm.get_double("Poisson ratio");
+      prm.leave_subsection();
+      if (density <= 0.)
+        input_error("Solid/Density", "must be positive.");
+      if (youngs_modulus <= 0.)
+        input_error("Solid/Young's modulus", "must be positive.");
+      if (poisson_ratio >= 0.5 || poisson_ratio <= -1.)
+        input_error("Solid/Poisson ratio", "must lie in (-1, 0.5).");
+    }
+
+    double
+    Solid::lambda() const
+    {
+      return poisson_ratio * youngs_modulus /
+             ((1. + poisson_ratio) * (1. - 2. * poisson_ratio));
+    }
+
+    double
+    Solid::mu() const
+    {
+      return youngs_modulus / (2. * (1. + poisson_ratio));
+    }
+
+    double
+    Solid::p_wave_speed() const
+    {
+      return std::sqrt((lambda() + 2. * mu()) / density);
+    }
+
+    double
+    Solid::s_wave_speed() const
+    {
+      return std::sqrt(mu() / density);
+    }
+
+
+    // ------------------------------------------------------------- Physics
+    void
+    Physics::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Physics");
+      prm.declare_entry("Gravity",
+                        "0, -9.81",
+                        Patterns::List(Patterns::Double(), dim, dim),
+                        "Gravitational acceleration g (x, y) [m/s^2]; the "
+                        "seed's points in the impact direction, -y.");
+      prm.declare_entry("Reference length",
+                        "250e-6",
+                        Patterns::Double(0.),
+                        "R [m]: r* = r/R, t* = t V0/R.");
+      prm.declare_entry("Reference velocity",
+                        "100",
+                        Patterns::Double(0.),
+                        "V0 [m/s]: V* = V/V0, t* = t V0/R.");
+      prm.declare_entry("Reference pressure",
+                        "143e6",
+                        Patterns::Double(0.),
+                        "p_wh [Pa]: p* = p/p_wh, stresses in units of p_wh.");
+      prm.leave_subsection();
+    }
+
+    void
+    Physics::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Physics");
+      const auto g = Utilities::string_to_double(
+        Utilities::split_string_list(prm.get("Gravity"), ','));
+      for (unsigned int d = 0; d < dim; ++d)
+        gravity[d] = g[d];
+      reference_length   = prm.get_double("Reference length");
+      reference_velocity = prm.get_double("Reference velocity");
+      reference_pressure = prm.get_double("Reference pressure");
+      prm.leave_subsection();
+      if (reference_length <= 0.)
+        input_error("Physics/Reference length", "must be positive.");
+      if (reference_velocity <= 0.)
+        input_error("Physics/Reference velocity", "must be positive.");
+      if (reference_pressure <= 0.)
+        input_error("Physics/Reference pressure", "must be positive.");
+    }
+
+
+    // -------------------------------------------------------- TimeStepping
+    void
+    TimeStepping::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Time stepping");
+      prm.declare_entry("Scheme",
+                        "energy conserving",
+                        Patterns::Selection("energy conserving|theta"),
+                        "energy conserving: midpoint rule with the SVK stress "
+                        "F_{n+1/2} (S_n + S_{n+1})/2, conserves the discrete "
+                        "energy exactly (doc/formulation.md, eq. (S7)); theta: "
+                        "theta-weighted stresses and kinematics, dissipative "
+                        "for theta > 1/2.");
+      prm.declare_entry("Theta",
+                        "0.5",
+                        Patterns::Double(0.5, 1.),
+                        "theta of the theta scheme [-]: 1 backward Euler, 0.5 "
+                        "Crank-Nicolson, 0.5 + dt/T for mild damping.");
+      prm.declare_entry("Time step",
+                        "1e-9",
+                        Patterns::Double(0.),
+                        "Time step dt [s].");
+      prm.declare_entry("End time",
+                        "1e-7",
+                        Patterns::Double(0.),
+                        "Final time [s].");
+      prm.declare_entry("Maximum number of steps",
+                        "1000000",
+                        Patterns::Integer(1),
+                        "The run stops after this many steps [-].");
+      prm.declare_entry("Quasi-static",
+                        "false",
+                        Patterns::Bool(),
+                        "Drop the inertia term: each step solves static "
+                        "equilibrium under the loads at the new time (load "
+                        "stepping).");
+      prm.leave_subsection();
+    }
+
+    void
+    TimeStepping::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Time stepping");
+      scheme       = prm.get("Scheme") == "theta" ? TimeScheme::theta :
+                                                    TimeScheme::energy_conserving;
+      theta        = prm.get_double("Theta");
+      time_step    = prm.get_double("Time step");
+      end_time     = prm.get_double("End time");
+      max_steps    = prm.get_integer("Maximum number of steps");
+      quasi_static = prm.get_bool("Quasi-static");
+      prm.leave_subsection();
+      if (time_step <= 0.)
+        input_error("Time stepping/Time step", "must be positive.");
+      if (end_time <= 0.)
+        input_error("Time stepping/End time", "must be positive.");
+    }
+
+
+    // -------------------------------------------------------------- Newton
+    void
+    Newton::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Newton");
+      prm.declare_entry("Relative residual tolerance",
+                        "1e-10",
+                        Patterns::Double(0., 1.),
+                        "Stop when |R| < tol |R_0| [-] (R_0: residual of the "
+                        "step's initial guess).");
+      prm.declare_entry("Absolute residual tolerance",
+                        "1e-14",
+                        Patterns::Double(0.),
+                        "Stop when |R| is below this (units of the residual, "
+                        "N for the momentum rows).");
+      prm.declare_entry("Update tolerance",
+                        "1e-10",
+                        Patterns::Double(0., 1.),
+                        "Stop when |dx| < tol |x| [-].");
+      prm.declare_entry("Maximum iterations",
+                        "20",
+                        Patterns::Integer(1, 1000),
+                        "Newton iterations per step before the step fails [-].");
+      prm.declare_entry("Line search",
+                        "true",
+                        Patterns::Bool(),
+                        "Backtracking on the residual norm (halving).");
+      prm.declare_entry("Maximum line search steps",
+                        "6",
+                        Patterns::Integer(0, 30),
+                        "Halvings of the Newton update before it is taken "
+                        "as it is [-].");
+      prm.leave_subsection();
+    }
+
+    void
+    Newton::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Newton");
+      relative_residual_tolerance = prm.get_double("Relative residual tolerance");
+      absolute_residual_tolerance = prm.get_double("Absolute residual tolerance");
+      update_tolerance            = prm.get_double("Update tolerance");
+      max_iterations              = prm.get_integer("Maximum iterations");
+      line_search                 = prm.get_bool("Line search");
+      max_line_search_steps       = prm.get_integer("Maximum line search steps");
+      prm.leave_subsection();
+    }
+
+
+    // -------------------------------------------------------- LinearSolver
+    void
+    LinearSolver::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Linear solver");
+      prm.declare_entry("Method",
+                        "fgmres",
+                        Patterns::Selection("fgmres|gmres|bicgstab|direct"),
+                        "Krylov method preconditioned by the block "
+                        "preconditioner (doc/solver.md), or a direct solve of "
+                        "the whole Newton system.");
+      prm.declare_entry("Direct solver",
+                        "klu",
+                        Patterns::Selection("klu|mumps|umfpack"),
+                        "Direct solver: Amesos KLU, Amesos MUMPS, or UMFPACK "
+                        "(one MPI rank only). Also used for the small "
+                        "systems of the tests.");
+      prm.declare_entry("Relative tolerance",
+                        "1e-8",
+                        Patterns::Double(0., 1.),
+                        "Krylov stopping criterion |r| < tol |b| [-].");
+      prm.declare_entry("Maximum iterations",
+                        "1000",
+                        Patterns::Integer(1),
+                        "Krylov iteration limit [-].");
+      prm.declare_entry("GMRES restart",
+                        "100",
+                        Patterns::Integer(5),
+                        "Krylov vectors kept by (F)GMRES [-].");
+      prm.declare_entry("AMG threshold",
+                        "0.02",
+                        Patterns::Double(0., 1.),
+                        "ML aggregation threshold [-].");
+      prm.declare_entry("AMG smoother sweeps",
+                        "2",
+                        Patterns::Integer(1, 10),
+                        "ML smoother sweeps per level [-].");
+      prm.leave_subsection();
+    }
+
+    void
+    LinearSolver::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Linear solver");
+      method              = prm.get("Method");
+      direct_solver       = prm.get("Direct solver");
+      relative_tolerance  = prm.get_double("Relative tolerance");
+      max_iterations      = prm.get_integer("Maximum iterations");
+      gmres_restart       = prm.get_integer("GMRES restart");
+      amg_threshold       = prm.get_double("AMG threshold");
+      amg_smoother_sweeps = prm.get_integer("AMG smoother sweeps");
+      prm.leave_subsection();
+    }
+
+
+    // ---------------------------------------------------------- Refinement
+    void
+    Refinement::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Mesh refinement");
+      prm.declare_entry("Initial global refinements",
+                        "2",
+                        Patterns::Integer(0, 20),
+                        "Uniform refinements of the coarse mesh [-].");
+      prm.declare_entry("Minimum level",
+                        "0",
+                        Patterns::Integer(0, 30),
+                        "Adaptive coarsening stops at this level [-].");
+      prm.declare_entry("Maximum level",
+                        "6",
+                        Patterns::Integer(0, 30),
+                        "Adaptive and region refinement stop at this level "
+                        "[-].");
+      prm.declare_entry("Refine fraction",
+                        "0.3",
+                        Patterns::Double(0., 1.),
+                        "Fraction of cells (by Kelly indicator) refined [-].");
+      prm.declare_entry("Coarsen fraction",
+                        "0.05",
+                        Patterns::Double(0., 1.),
+                        "Fraction of cells coarsened [-].");
+      prm.declare_entry("Refinement interval",
+                        "0",
+                        Patterns::Integer(0),
+                        "Adapt the mesh every N steps [-]; 0: never.");
+      prm.declare_entry("Kelly field",
+                        "displacement",
+                        Patterns::Selection("displacement|velocity"),
+                        "Field whose gradient jumps drive the Kelly "
+                        "indicator.");
+      prm.declare_entry("Refinement regions",
+                        "",
+                        Patterns::Anything(),
+                        "Boxes refined to at least a level, at start and "
+                        "at every adaptation: 'x0, y0, x1, y1, level; ...' "
+                        "with coordinates in [m].");
+      prm.leave_subsection();
+    }
+
+    void
+    Refinement::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Mesh refinement");
+      initial_global_refinements = prm.get_integer("Initial global refinements");
+      min_level                  = prm.get_integer("Minimum level");
+      max_level                  = prm.get_integer("Maximum level");
+      refine_fraction            = prm.get_double("Refine fraction");
+      coarsen_fraction           = prm.get_double("Coarsen fraction");
+      interval                   = prm.get_integer("Refinement interval");
+      kelly_field                = prm.get("Kelly field");
+      const std::string text     = prm.get("Refinement regions");
+      prm.leave_subsection();
+
+      if (min_level > max_level)
+        input_error("Mesh refinement/Minimum level",
+                    "is larger than <Maximum level>.");
+      if (refine_fraction + coarsen_fraction > 1.)
+        input_error("Mesh refinement/Refine fraction",
+                    "plus <Coarsen fraction> exceeds 1.");
+
+      regions.clear();
+      for (const auto &box : Utilities::split_string_list(text, ';'))
+        {
+          const auto v = Utilities::split_string_list(box, ',');
+          if (v.size() != 5)
+            input_error("Mesh refinement/Refinement regions",
+                        "must hold boxes 'x0, y0, x1, y1, level' separated "
+                        "by ';', not '" + box + "'.");
+          RefinementRegion r;
+          try
+            {
+              r.lower = Point<dim>(Utilities::string_to_double(v[0]),
+                                   Utilities::string_to_double(v[1]));
+              r.upper = Point<dim>(Utilities::string_to_double(v[2]),
+                                   Utilities::string_to_double(v[3]));
+              r.level = Utilities::string_to_int(v[4]);
+            }
+          catch (...)
+            {
+              input_error("Mesh refinement/Refinement regions",
+                          "holds a value that is not a number in '" + box +
+                            "'.");
+            }
+          regions.push_back(r);
+        }
+    }
+
+
+    // ------------------------------------------------------ VectorFunction
+    void
+    VectorFunction::declare_parameters(ParameterHandler  &prm,
+                                       const std::string &default_expression)
+    {
+      prm.declare_entry("Function expression",
+                        default_expression,
+                        Patterns::Anything(),
+                        "dim components of a function of x, y and t, "
+                        "separated by ';' (muparser syntax; x = r, y = z in "
+                        "axisymmetric).");
+      prm.declare_entry("Function constants",
+                        "",
+                        Patterns::Anything(),
+                        "Constants used in the expression: 'a=1, b=2'.");
+    }
+
+    void
+    VectorFunction::parse_parameters(ParameterHandler &prm)
+    {
+      expression = prm.get("Function expression");
+      constants  = prm.get("Function constants");
+    }
+
+    namespace
+    {
+      /** Build a parser from a VectorFunction; throws ExcInvalidInput. */
+      void
+      check_function(const VectorFunction &f, const std::string &entry)
+      {
+        std::map<std::string, double> c = {{"pi", numbers::PI},
+                                           {"Pi", numbers::PI}};
+        for (const auto &s : Utilities::split_string_list(f.constants, ','))
+          {
+            const auto kv = Utilities::split_string_list(s, '=');
+            if (kv.size() != 2)
+              input_error(entry + "/Function constants",
+                          "must be 'name=value' pairs, not '" + s + "'.");
+            try
+              {
+                c[kv[0]] = Utilities::string_to_double(kv[1]);
+              }
+            catch (...)
+              {
+                input_error(entry + "/Function constants",
+                            "holds a value that is not a number: '" + s +
+                              "'.");
+              }
+          }
+        const auto parts = Utilities::split_string_list(f.expression, ';');
+        if (parts.size() != dim)
+          input_error(entry + "/Function expression",
+                      "must have " + std::to_string(dim) +
+                        " components separated by ';', not '" +
+                        f.expression + "'.");
+        try
+          {
+            FunctionParser<dim> parser(dim);
+            parser.initialize("x,y,t", parts, c, true);
+            Vector<double> value(dim);
+            parser.vector_value(Point<dim>(0.5, 0.5), value);
+          }
+        catch (std::exception &e)
+          {
+            input_error(entry + "/Function expression",
+                        "'" + f.expression + "' cannot be parsed.");
+          }
+      }
+    } // namespace
+
+
+    // -------------------------------------------------- BoundaryConditions
+    void
+    BoundaryConditions::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Boundary conditions");
+      prm.declare_entry("Fixed",
+                        "",
+                        Patterns::List(Patterns::Integer(0, 255)),
+                        "v = u = 0." + id_list_pattern_doc);
+      prm.declare_entry("Roller",
+                        "0",
+                        Patterns::List(Patterns::Integer(0, 255)),
+                        "Normal components of v and u are zero (the axis "
+                        "carries v_r = u_r = 0)." + id_list_pattern_doc);
+      prm.declare_entry("Absorbing",
+                        "",
+                        Patterns::List(Patterns::Integer(0, 255)),
+                        "Viscous dashpots t = -rho_s c_P (v.n) n - rho_s c_S "
+                        "(v - (v.n) n) that let P and S waves leave."
+                        + id_list_pattern_doc);
+      prm.declare_entry("Traction",
+                        "",
+                        Patterns::List(Patterns::Integer(0, 255)),
+                        "Nominal traction of <Traction function> [Pa]."
+                        + id_list_pattern_doc);
+      prm.declare_entry("Prescribed displacement",
+                        "",
+                        Patterns::List(Patterns::Integer(0, 255)),
+                        "u and v from <Displacement function> and <Velocity "
+                        "function>." + id_list_pattern_doc);
+      prm.enter_subsection("Traction function");
+      VectorFunction::declare_parameters(prm, "0; 0");
+      prm.leave_subsection();
+      prm.enter_subsection("Displacement function");
+      VectorFunction::declare_parameters(prm, "0; 0");
+      prm.leave_subsection();
+      prm.enter_subsection("Velocity function");
+      VectorFunction::declare_parameters(prm, "0; 0");
+      prm.leave_subsection();
+      prm.leave_subsection();
+    }
+
+    void
+    BoundaryConditions::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Boundary conditions");
+      fixed      = parse_ids(prm.get("Fixed"));
+      roller     = parse_ids(prm.get("Roller"));
+      absorbing  = parse_ids(prm.get("Absorbing"));
+      traction   = parse_ids(prm.get("Traction"));
+      prescribed = parse_ids(prm.get("Prescribed displacement"));
+      prm.enter_subsection("Traction function");
+      traction_function.parse_parameters(prm);
+      prm.leave_subsection();
+      prm.enter_subsection("Displacement function");
+      displacement_function.parse_parameters(prm);
+      prm.leave_subsection();
+      prm.enter_subsection("Velocity function");
+      velocity_function.parse_parameters(prm);
+      prm.leave_subsection();
+      prm.leave_subsection();
+
+      check_function(traction_function, "Boundary conditions/Traction function");
+      check_function(displacement_function,
+                     "Boundary conditions/Displacement function");
+      check_function(velocity_function,
+                     "Boundary conditions/Velocity function");
+
+      // A boundary has one kind of condition.
+      const std::vector<std::pair<std::string, const std::set<types::boundary_id> *>>
+        kinds = {{"Fixed", &fixed},
+                 {"Roller", &roller},
+                 {"Absorbing", &absorbing},
+                 {"Traction", &traction},
+                 {"Prescribed displacement", &prescribed}};
+      for (unsigned int a = 0; a < kinds.size(); ++a)
+        for (unsigned int b = a + 1; b < kinds.size(); ++b)
+          for (const auto id : *kinds[a].second)
+            if (kinds[b].second->count(id))
+              input_error("Boundary conditions/" + kinds[a].first,
+                          "and <Boundary conditions/" + kinds[b].first +
+                            "> both list boundary id " + std::to_string(id) +
+                            ".");
+    }
+
+
+    // --------------------------------------------------- InitialConditions
+    void
+    InitialConditions::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Initial conditions");
+      prm.enter_subsection("Displacement");
+      VectorFunction::declare_parameters(prm, "0; 0");
+      prm.leave_subsection();
+      prm.enter_subsection("Velocity");
+      VectorFunction::declare_parameters(prm, "0; 0");
+      prm.leave_subsection();
+      prm.leave_subsection();
+    }
+
+    void
+    InitialConditions::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Initial conditions");
+      prm.enter_subsection("Displacement");
+      displacement.parse_parameters(prm);
+      prm.leave_subsection();
+      prm.enter_subsection("Velocity");
+      velocity.parse_parameters(prm);
+      prm.leave_subsection();
+      prm.leave_subsection();
+      check_function(displacement, "Initial conditions/Displacement");
+      check_function(velocity, "Initial conditions/Velocity");
+    }
+
+
+    // -------------------------------------------------------------- Output
+    void
+    Output::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Output");
+      prm.declare_entry("Directory",
+                        "output",
+                        Patterns::Anything(),
+                        "Folder for time_series.csv, VTU files and the copy "
+                        "of the .prm; created if missing.");
+      prm.declare_entry("Step interval",
+                        "0",
+                        Patterns::Integer(0),
+                        "Write VTU every N steps [-]; 0: off.");
+      prm.declare_entry("Time interval",
+                        "0",
+                        Patterns::Double(0.),
+                        "Write VTU every T [s] of simulated time; 0: off.");
+      prm.declare_entry("Summary file",
+                        "",
+                        Patterns::Anything(),
+                        "If set, rank 0 writes the physics summary of the run "
+                        "(energies, extrema, wave arrival) to this file, "
+                        "relative to the working directory.");
+      prm.declare_entry("Progress",
+                        "true",
+                        Patterns::Bool(),
+                        "One progress line per step on screen.");
+      prm.leave_subsection();
+    }
+
+    void
+    Output::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Output");
+      directory     = prm.get("Directory");
+      step_interval = prm.get_integer("Step interval");
+      time_interval = prm.get_double("Time interval");
+      summary_file  = prm.get("Summary file");
+      progress      = prm.get_bool("Progress");
+      prm.leave_subsection();
+      if (directory.empty())
+        input_error("Output/Directory", "must not be empty.");
+    }
+
+
+    // ----------------------------------------------------------------- All
+    void
+    All::declare_parameters(ParameterHandler &prm)
+    {
+      Geometry::declare_parameters(prm);
+      FiniteElements::declare_parameters(prm);
+      Solid::declare_parameters(prm);
+      Physics::declare_parameters(prm);
+      TimeStepping::declare_parameters(prm);
+      Newton::declare_parameters(prm);
+      LinearSolver::declare_parameters(prm);
+      Refinement::declare_parameters(prm);
+      BoundaryConditions::declare_parameters(prm);
+      InitialConditions::declare_parameters(prm);
+      Output::declare_parameters(prm);
+    }
+
+    void
+    All::parse_parameters(ParameterHandler &prm)
+    {
+      geometry.parse_parameters(prm);
+      finite_elements.parse_parameters(prm);
+      solid.parse_parameters(prm);
+      physics.parse_parameters(prm);
+      time_stepping.parse_parameters(prm);
+      newton.parse_parameters(prm);
+      linear_solver.parse_parameters(prm);
+      refinement.parse_parameters(prm);
+      boundary_conditions.parse_parameters(prm);
+      initial_conditions.parse_parameters(prm);
+      output.parse_parameters(prm);
+      check_consistency();
+    }
+
+    void
+    All::check_consistency() const
+    {
+      if (linear_solver.method == "direct" &&
+          linear_solver.direct_solver == "umfpack" &&
+          Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+        input_error("Linear solver/Direct solver",
+                    "= umfpack runs on one MPI rank only; use klu or mumps.");
+      if (refinement.initial_global_refinements > refinement.max_level)
+        input_error("Mesh refinement/Initial global refinements",
+                    "exceeds <Mesh refinement/Maximum level>.");
+      if (geometry.coordinate_system == CoordinateSystem::axisymmetric &&
+          geometry.mesh_file.empty() &&
+          boundary_conditions.roller.count(BoundaryId::axis) == 0 &&
+          boundary_conditions.fixed.count(BoundaryId::axis) == 0)
+        input_error("Boundary conditions/Roller",
+                    "must contain the axis (boundary id 0) in axisymmetric "
+                    "runs: the axis carries v_r = u_r = 0.");
+    }
+
+    void
+    All::read(const std::string &file, ParameterHandler &prm)
+    {
+      input_file = file;
+      declare_parameters(prm);
+      if (!std::ifstream(file))
+        throw ExcInvalidInput("The parameter file '" + file +
+                              "' cannot be opened.");
+      try
+        {
+          prm.parse_input(file, "", false);
+          parse_parameters(prm);
+        }
+      catch (ExcInvalidInput &e)
+        {
+          throw ExcInvalidInput("In parameter file '" + file + "': " +
+                                e.what());
+        }
+      catch (dealii::ExceptionBase &e)
+        {
+          // deal.II's ParameterHandler messages name the line, the entry and
+          // the pattern; keep their text without the stack trace.
+          std::string msg = e.what();
+          const auto  pos = msg.find("Additional information:");
+          if (pos != std::string::npos)
+            msg = msg.substr(pos + 23);
+          while (!msg.empty() && (msg.front() == '\n' || msg.front() == ' '))
+            msg.erase(msg.begin());
+          const auto end = msg.find("\n\nStacktrace");
+          if (end != std::string::npos)
+            msg = msg.substr(0, end);
+          throw ExcInvalidInput("In parameter file '" + file + "': " + msg);
+        }
+    }
+
+    void
+    All::read_from_string(const std::string &text, ParameterHandler &prm)
+    {
+      input_file = "<string>";
+      declare_parameters(prm);
+      prm.parse_input_from_string(text, "", false);
+      parse_parameters(prm);
+    }
+  } // namespace Parameters
+} // namespace impinge

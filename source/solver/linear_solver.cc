@@ -1,0 +1,331 @@
+#include <deal.II/base/utilities.h>
+
+#include <deal.II/dofs/dof_tools.h>
+
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/solver_bicgstab.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/trilinos_solver.h>
+#include <deal.II/lac/trilinos_sparsity_pattern.h>
+#include <deal.II/lac/vector.h>
+
+#include <impinge/solver/block_preconditioner.h>
+#include <impinge/solver/simulator.h>
+
+#include <Epetra_Map.h>
+#include <Teuchos_ParameterList.hpp>
+
+namespace impinge
+{
+  using namespace dealii;
+
+  // ------------------------------------------------- BlockPreconditioner
+  BlockPreconditioner::BlockPreconditioner(
+    const BlockMatrix                    &J,
+    const double                          theta_dt,
+    const bool                            quasi_static,
+    const Parameters::LinearSolver       &parameters,
+    const Epetra_MultiVector             &rigid_body_modes,
+    const std::vector<std::vector<bool>> &constant_modes)
+    : J(J)
+    , quasi_static(quasi_static)
+    , parameters(parameters)
+    , rigid_body_modes(rigid_body_modes)
+    , constant_modes(constant_modes)
+  {
+    using namespace Layout;
+    const auto &Avv = J.block(velocity_block, velocity_block);
+    const auto &Avu = J.block(velocity_block, displacement_block);
+    const auto &Auv = J.block(displacement_block, velocity_block);
+    const auto &Auu = J.block(displacement_block, displacement_block);
+
+    auxiliary.reinit(Auu);
+    if (quasi_static)
+      {
+        // v from the kinematic rows: -A_uv = theta rho M is positive.
+        auxiliary.copy_from(Auv);
+        auxiliary *= -1.;
+        build_amg(amg_first, Avu, true);
+        build_amg(amg_second, auxiliary, false);
+      }
+    else
+      {
+        auxiliary.copy_from(Auu);
+        auxiliary.add(theta_dt, Avu);
+        build_amg(amg_first, Avv, false);
+        build_amg(amg_second, auxiliary, true);
+      }
+    jacobi_p.initialize(J.block(pressure_block, pressure_block));
+    jacobi_phi.initialize(J.block(phase_field_block, phase_field_block));
+    tmp.reinit(J.block(displacement_block, displacement_block)
+                 .locally_owned_range_indices(),
+               J.get_mpi_communicator());
+  }
+
+  void
+  BlockPreconditioner::build_amg(TrilinosWrappers::PreconditionAMG    &amg,
+                                 const TrilinosWrappers::SparseMatrix &A,
+                                 const bool with_rigid_body_modes) const
+  {
+    TrilinosWrappers::PreconditionAMG::AdditionalData data;
+    data.elliptic              = true;
+    data.higher_order_elements = true;
+    data.smoother_sweeps       = parameters.amg_smoother_sweeps;
+    data.aggregation_threshold = parameters.amg_threshold;
+    data.constant_modes        = constant_modes;
+
+    Teuchos::ParameterList              list;
+    std::unique_ptr<Epetra_MultiVector> distributed_modes;
+    data.set_parameters(list, distributed_modes, A);
+    if (with_rigid_body_modes)
+      {
+        list.set("null space: type", "pre-computed");
+        list.set("null space: dimension", rigid_body_modes.NumVectors());
+        list.set("null space: vectors", rigid_body_modes.Values());
+      }
+    amg.initialize(A, list);
+  }
+
+  void
+  BlockPreconditioner::vmult(BlockVector &dst, const BlockVector &src) const
+  {
+    using namespace Layout;
+    if (quasi_static)
+      {
+        // K y_u = r_v ; A_uv y_v = r_u - A_uu y_u with A_uv = -M_pos.
+        amg_first.vmult(dst.block(displacement_block),
+                        src.block(velocity_block));
+        J.block(displacement_block, displacement_block)
+          .vmult(tmp, dst.block(displacement_block));
+        tmp.sadd(-1., src.block(displacement_block)); // r_u - A_uu y_u
+        amg_second.vmult(dst.block(velocity_block), tmp);
+        dst.block(velocity_block) *= -1.;
+      }
+    else
+      {
+        amg_first.vmult(dst.block(velocity_block), src.block(velocity_block));
+        J.block(displacement_block, velocity_block)
+          .vmult(tmp, dst.block(velocity_block));
+        tmp.sadd(-1., src.block(displacement_block)); // r_u - A_uv y_v
+        amg_second.vmult(dst.block(displacement_block), tmp);
+      }
+    jacobi_p.vmult(dst.block(pressure_block), src.block(pressure_block));
+    jacobi_phi.vmult(dst.block(phase_field_block),
+                     src.block(phase_field_block));
+  }
+
+
+  // ----------------------------------------------------------- Simulator
+  void
+  Simulator::setup_null_space()
+  {
+    using namespace Layout;
+    const IndexSet &owned_u = owned_partitioning[displacement_block];
+    const types::global_dof_index offset =
+      owned_partitioning[velocity_block].size();
+
+    std::map<types::global_dof_index, Point<dim>> support;
+    DoFTools::map_dofs_to_support_points(
+      mapping, dofs, support, fe.component_mask(FEValuesExtractors::Vector(displacement)));
+
+    // Component of each locally owned DoF of the displacement block. The
+    // velocity block has the same numbering (same element, component-wise
+    // renumbering), so the same constant modes serve both.
+    std::vector<unsigned int> component(owned_u.n_elements(), 0);
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        std::vector<bool> mask(n_components, false);
+        mask[displacement + d] = true;
+        const IndexSet comp_dofs =
+          DoFTools::extract_dofs(dofs, ComponentMask(mask));
+        for (const auto i : comp_dofs)
+          if (owned_u.is_element(i - offset))
+            component[owned_u.index_within_set(i - offset)] = d;
+      }
+
+    constant_modes.assign(dim, std::vector<bool>(owned_u.n_elements(), false));
+    const Epetra_Map map = owned_u.make_trilinos_map(mpi_communicator, false);
+    rigid_body_modes = std::make_unique<Epetra_MultiVector>(map, 3);
+    for (unsigned int k = 0; k < owned_u.n_elements(); ++k)
+      {
+        const Point<dim> &x = support.at(owned_u.nth_index_in_set(k) + offset);
+        const unsigned int c = component[k];
+        constant_modes[c][k]        = true;
+        (*rigid_body_modes)[0][k]   = (c == 0 ? 1. : 0.);
+        (*rigid_body_modes)[1][k]   = (c == 1 ? 1. : 0.);
+        (*rigid_body_modes)[2][k]   = (c == 0 ? -x[1] : x[0]);
+      }
+  }
+
+  void
+  Simulator::copy_to_monolithic()
+  {
+    if (monolithic_matrix.m() != dofs.n_dofs())
+      {
+        TrilinosWrappers::SparsityPattern sp(locally_owned,
+                                             locally_owned,
+                                             locally_relevant,
+                                             mpi_communicator);
+        DoFTools::make_sparsity_pattern(dofs,
+                                        sp,
+                                        newton_constraints,
+                                        false,
+                                        Utilities::MPI::this_mpi_process(
+                                          mpi_communicator));
+        sp.compress();
+        monolithic_matrix.reinit(sp);
+      }
+    monolithic_matrix = 0.;
+
+    std::vector<types::global_dof_index> offsets(Layout::n_blocks + 1, 0);
+    for (unsigned int b = 0; b < Layout::n_blocks; ++b)
+      offsets[b + 1] = offsets[b] + owned_partitioning[b].size();
+
+    std::vector<types::global_dof_index> cols;
+    std::vector<double>                  vals;
+    for (unsigned int bi = 0; bi < Layout::n_blocks; ++bi)
+      for (unsigned int bj = 0; bj < Layout::n_blocks; ++bj)
+        {
+          const auto &B = system_matrix.block(bi, bj);
+          for (const auto row : owned_partitioning[bi])
+            {
+              cols.clear();
+              vals.clear();
+              for (auto it = B.begin(row); it != B.end(row); ++it)
+                {
+                  cols.push_back(it->column() + offsets[bj]);
+                  vals.push_back(it->value());
+                }
+              if (!cols.empty())
+                monolithic_matrix.set(row + offsets[bi], cols.size(),
+                                      cols.data(), vals.data(), false);
+            }
+        }
+    monolithic_matrix.compress(VectorOperation::insert);
+  }
+
+  unsigned int
+  Simulator::solve_linear_system(const double dt, BlockVector &update)
+  {
+    TimerOutput::Scope t(timer, "linear solve");
+    const auto &ls = prm.linear_solver;
+
+    if (ls.method == "direct")
+      {
+        copy_to_monolithic();
+        TrilinosWrappers::MPI::Vector b(locally_owned, mpi_communicator),
+          x(locally_owned, mpi_communicator);
+        types::global_dof_index offset = 0;
+        for (unsigned int blk = 0; blk < Layout::n_blocks; ++blk)
+          {
+            for (const auto i : owned_partitioning[blk])
+              b[i + offset] = system_rhs.block(blk)[i];
+            offset += owned_partitioning[blk].size();
+          }
+        b.compress(VectorOperation::insert);
+
+        if (ls.direct_solver == "umfpack")
+          {
+            // One rank (checked when the parameters are read).
+            DynamicSparsityPattern dsp(dofs.n_dofs(), dofs.n_dofs());
+            for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
+              for (auto it = monolithic_matrix.begin(r);
+                   it != monolithic_matrix.end(r);
+                   ++it)
+                dsp.add(r, it->column());
+            SparsityPattern sp;
+            sp.copy_from(dsp);
+            SparseMatrix<double> A(sp);
+            for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
+              for (auto it = monolithic_matrix.begin(r);
+                   it != monolithic_matrix.end(r);
+                   ++it)
+                A.set(r, it->column(), it->value());
+            Vector<double> bb(dofs.n_dofs()), xx(dofs.n_dofs());
+            for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
+              bb[r] = b[r];
+            SparseDirectUMFPACK umfpack;
+            umfpack.initialize(A);
+            umfpack.vmult(xx, bb);
+            for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
+              x[r] = xx[r];
+            x.compress(VectorOperation::insert);
+          }
+        else
+          {
+            SolverControl                             control(1, 0);
+            TrilinosWrappers::SolverDirect::AdditionalData data(
+              false, ls.direct_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu");
+            TrilinosWrappers::SolverDirect solver(control, data);
+            solver.solve(monolithic_matrix, x, b);
+          }
+
+        offset = 0;
+        for (unsigned int blk = 0; blk < Layout::n_blocks; ++blk)
+          {
+            for (const auto i : owned_partitioning[blk])
+              update.block(blk)[i] = x[i + offset];
+            offset += owned_partitioning[blk].size();
+          }
+        update.compress(VectorOperation::insert);
+        return 0;
+      }
+
+    const double theta = prm.time_stepping.quasi_static ? 1. :
+                         prm.time_stepping.scheme == TimeScheme::energy_conserving ?
+                                                          0.5 :
+                                                          prm.time_stepping.theta;
+    if (!preconditioner_is_current)
+      {
+        TimerOutput::Scope t2(timer, "preconditioner setup");
+        if (!rigid_body_modes)
+          setup_null_space();
+        preconditioner.reset();
+        preconditioner = std::make_unique<BlockPreconditioner>(
+          system_matrix,
+          theta * dt,
+          prm.time_stepping.quasi_static,
+          ls,
+          *rigid_body_modes,
+          constant_modes);
+        preconditioner_is_current = true;
+      }
+
+    SolverControl control(ls.max_iterations,
+                          ls.relative_tolerance * system_rhs.l2_norm(),
+                          false,
+                          false);
+    try
+      {
+        if (ls.method == "fgmres")
+          {
+            SolverFGMRES<BlockVector> solver(
+              control,
+              SolverFGMRES<BlockVector>::AdditionalData(ls.gmres_restart));
+            solver.solve(system_matrix, update, system_rhs, *preconditioner);
+          }
+        else if (ls.method == "gmres")
+          {
+            SolverGMRES<BlockVector> solver(
+              control,
+              SolverGMRES<BlockVector>::AdditionalData(ls.gmres_restart, true));
+            solver.solve(system_matrix, update, system_rhs, *preconditioner);
+          }
+        else
+          {
+            SolverBicgstab<BlockVector> solver(control);
+            solver.solve(system_matrix, update, system_rhs, *preconditioner);
+          }
+      }
+    catch (SolverControl::NoConvergence &e)
+      {
+        pcout << "  warning: the linear solver stopped after "
+              << e.last_step << " iterations at residual " << e.last_residual
+              << " (<Linear solver/Maximum iterations>)" << std::endl;
+      }
+    return control.last_step();
+  }
+} // namespace impinge

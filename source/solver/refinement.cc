@@ -1,0 +1,114 @@
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/distributed/grid_refinement.h>
+#include <deal.II/distributed/solution_transfer.h>
+
+#include <deal.II/numerics/error_estimator.h>
+
+#include <impinge/solver/block_preconditioner.h>
+#include <impinge/solver/simulator.h>
+
+namespace impinge
+{
+  using namespace dealii;
+
+  namespace
+  {
+    /** Flag cells of the refinement regions below their level; returns
+     * whether any cell was flagged on any rank. */
+    template <typename Triangulation>
+    void
+    flag_regions(Triangulation                                      &tria,
+                 const std::vector<Parameters::RefinementRegion> &regions)
+    {
+      for (const auto &cell : tria.active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const auto &r : regions)
+            {
+              // A cell belongs to a box if the two overlap.
+              const auto bb = cell->bounding_box();
+              bool       overlap = true;
+              for (unsigned int d = 0; d < dim; ++d)
+                overlap = overlap && bb.get_boundary_points().first[d] <
+                                       r.upper[d] &&
+                          bb.get_boundary_points().second[d] > r.lower[d];
+              if (!overlap)
+                continue;
+              cell->clear_coarsen_flag();
+              if (static_cast<unsigned int>(cell->level()) < r.level)
+                cell->set_refine_flag();
+            }
+    }
+  } // namespace
+
+  void
+  Simulator::refine_regions()
+  {
+    const auto &regions = prm.refinement.regions;
+    if (regions.empty())
+      return;
+    unsigned int max_region_level = 0;
+    for (const auto &r : regions)
+      max_region_level =
+        std::max(max_region_level, std::min(r.level, prm.refinement.max_level));
+    for (unsigned int pass = 0; pass < max_region_level; ++pass)
+      {
+        flag_regions(triangulation, regions);
+        for (const auto &cell : triangulation.active_cell_iterators())
+          if (cell->is_locally_owned() &&
+              static_cast<unsigned int>(cell->level()) >=
+                prm.refinement.max_level)
+            cell->clear_refine_flag();
+        triangulation.execute_coarsening_and_refinement();
+      }
+  }
+
+  void
+  Simulator::adapt_mesh()
+  {
+    TimerOutput::Scope t(timer, "refinement");
+    const auto        &rp = prm.refinement;
+
+    Vector<float> indicator(triangulation.n_active_cells());
+    const FEValuesExtractors::Vector field(rp.kelly_field == "velocity" ?
+                                             Layout::velocity :
+                                             Layout::displacement);
+    KellyErrorEstimator<dim>::estimate(mapping,
+                                       dofs,
+                                       QGauss<dim - 1>(fe.degree + 1),
+                                       {},
+                                       current,
+                                       indicator,
+                                       fe.component_mask(field));
+    parallel::distributed::GridRefinement::refine_and_coarsen_fixed_number(
+      triangulation, indicator, rp.refine_fraction, rp.coarsen_fraction);
+    flag_regions(triangulation, rp.regions);
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const unsigned int level = cell->level();
+          if (level >= rp.max_level)
+            cell->clear_refine_flag();
+          if (level <= rp.min_level)
+            cell->clear_coarsen_flag();
+        }
+
+    // The only time level that must survive is the current (= old) state.
+    parallel::distributed::SolutionTransfer<dim, BlockVector> transfer(dofs);
+    triangulation.prepare_coarsening_and_refinement();
+    transfer.prepare_for_coarsening_and_refinement(current);
+    triangulation.execute_coarsening_and_refinement();
+
+    setup_dofs();
+    transfer.interpolate(owned_work);
+    // Hanging nodes and the boundary values of the current time.
+    constraints.distribute(owned_work);
+    current = owned_work;
+    old     = owned_work;
+
+    preconditioner.reset();
+    preconditioner_is_current = false;
+    rigid_body_modes.reset();
+    monolithic_matrix.clear();
+  }
+} // namespace impinge
