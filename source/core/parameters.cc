@@ -366,6 +366,11 @@ namespace impinge
                         Patterns::Integer(0, 30),
                         "Halvings of the Newton update before it is taken "
                         "as it is [-].");
+      prm.declare_entry("Verbose",
+                        "false",
+                        Patterns::Bool(),
+                        "Print |R|, the line-search factor and |dx| of every "
+                        "Newton iteration.");
       prm.leave_subsection();
     }
 
@@ -379,6 +384,7 @@ namespace impinge
       max_iterations              = prm.get_integer("Maximum iterations");
       line_search                 = prm.get_bool("Line search");
       max_line_search_steps       = prm.get_integer("Maximum line search steps");
+      verbose                     = prm.get_bool("Verbose");
       prm.leave_subsection();
     }
 

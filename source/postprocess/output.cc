@@ -263,16 +263,22 @@ namespace impinge
         << "final elastic energy [J]: " << sci(s.last.elastic_energy) << '\n'
         << "external work [J]: " << sci(s.external_work) << '\n'
         << "absorbed energy [J]: " << sci(s.absorbed_energy) << '\n'
-        << "energy balance holds to 1e-6 (relative): "
-        << (energy_error < 1e-6 ? "yes" : "NO") << '\n';
-    if (s.external_work + s.initial_energy > 0.)
-      out << "absorbed fraction of the input energy: "
-          << std::fixed << std::setprecision(3)
-          << s.absorbed_energy / (s.external_work + s.initial_energy)
-          << std::defaultfloat << '\n';
-    out << "time of peak absorbed power [s]: "
-        << sci(s.time_of_peak_absorbed_power, 3) << '\n'
-        << "max von Mises over the run [Pa]: " << sci(s.max_von_mises, 3)
+        ;
+    const bool quasi_static = prm.time_stepping.quasi_static;
+    if (!quasi_static)
+      out << "energy balance holds to 1e-6 (relative): "
+          << (energy_error < 1e-6 ? "yes" : "NO") << '\n';
+    if (!prm.boundary_conditions.absorbing.empty() && !quasi_static)
+      {
+        if (s.external_work + s.initial_energy > 0.)
+          out << "absorbed fraction of the input energy: " << std::fixed
+              << std::setprecision(3)
+              << s.absorbed_energy / (s.external_work + s.initial_energy)
+              << std::defaultfloat << '\n';
+        out << "time of peak absorbed power [s]: "
+            << sci(s.time_of_peak_absorbed_power, 3) << '\n';
+      }
+    out << "max von Mises over the run [Pa]: " << sci(s.max_von_mises, 3)
         << '\n'
         << "max |u| over the run [m]: " << sci(s.max_displacement, 3) << '\n'
         << "mean Cauchy stress [Pa] (rr, zz, rz, tt): " << sci(m[0][0], 4)
@@ -282,8 +288,10 @@ namespace impinge
     // Newton's order of convergence over the first step: the best observed
     // log-ratio of successive residual reductions above round-off (linear
     // convergence gives 1, an inexact Jacobian never reaches 1.8).
+    // Only quasi-static runs start a step far from the solution, where the
+    // order shows; a dynamic step is dominated by its linear part.
     const auto &r = s.first_step_residuals;
-    if (r.size() >= 3)
+    if (quasi_static && r.size() >= 3)
       {
         double order = -1e300;
         for (unsigned int k = 1; k + 1 < r.size(); ++k)

@@ -263,8 +263,12 @@ namespace impinge
 
 
   double
-  Simulator::assemble(const bool with_matrix, const double dt)
+  Simulator::assemble(const bool                       with_matrix,
+                      const double                     dt,
+                      const AffineConstraints<double> *matrix_constraints)
   {
+    const AffineConstraints<double> &cm =
+      matrix_constraints ? *matrix_constraints : newton_constraints;
     TimerOutput::Scope t(timer, with_matrix ? "assembly (Jacobian)" :
                                               "assembly (residual)");
     const StepContext ctx = make_context(prm, dt);
@@ -355,7 +359,7 @@ namespace impinge
             ad.compute_residual(cell_rhs);
             ad.compute_linearization(cell_matrix);
             cell_rhs *= -1.;
-            newton_constraints.distribute_local_to_global(
+            cm.distribute_local_to_global(
               cell_matrix, cell_rhs, local_dofs, system_matrix, system_rhs);
           }
         else

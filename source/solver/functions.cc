@@ -77,4 +77,24 @@ namespace impinge
     displacement.set_time(t);
     velocity.set_time(t);
   }
+
+
+  FieldIncrementFunction::FieldIncrementFunction(
+    const Parameters::VectorFunction &u,
+    const Parameters::VectorFunction &v,
+    const double                      t_old,
+    const double                      t_new)
+    : Function<dim>(Layout::n_components)
+    , at_old(u, v)
+    , at_new(u, v)
+  {
+    at_old.set_time(t_old);
+    at_new.set_time(t_new);
+  }
+
+  double
+  FieldIncrementFunction::value(const Point<dim> &p, const unsigned int c) const
+  {
+    return at_new.value(p, c) - at_old.value(p, c);
+  }
 } // namespace impinge

@@ -107,7 +107,7 @@ namespace impinge
         offset += n;
       }
 
-    make_constraints(current_time);
+    make_constraints(current_time, current_time);
 
     TrilinosWrappers::BlockSparsityPattern sp(owned_partitioning,
                                               owned_partitioning,
@@ -129,13 +129,14 @@ namespace impinge
   }
 
   void
-  Simulator::make_constraints(const double t)
+  Simulator::make_constraints(const double t, const double t_old)
   {
     const auto &bc = prm.boundary_conditions;
 
     // Hanging nodes, then boundary rows; interpolate_boundary_values leaves
     // rows that are already constrained alone, so the order sets priority.
-    for (AffineConstraints<double> *c : {&constraints, &newton_constraints})
+    for (AffineConstraints<double> *c :
+         {&constraints, &newton_constraints, &increment_constraints})
       {
         c->clear();
         c->reinit(locally_relevant);
@@ -149,15 +150,24 @@ namespace impinge
     const Functions::ZeroFunction<dim> zero(Layout::n_components);
 
     dirichlet->set_time(t);
+    const FieldIncrementFunction increment(
+      prm.boundary_conditions.displacement_function,
+      prm.boundary_conditions.velocity_function,
+      t_old,
+      t);
     for (const auto id : bc.prescribed)
       {
         VectorTools::interpolate_boundary_values(
           mapping, dofs, id, *dirichlet, constraints, kinematic);
         VectorTools::interpolate_boundary_values(
           mapping, dofs, id, zero, newton_constraints, kinematic);
+        VectorTools::interpolate_boundary_values(
+          mapping, dofs, id, increment, increment_constraints, kinematic);
       }
+    const std::vector<AffineConstraints<double> *> all = {
+      &constraints, &newton_constraints, &increment_constraints};
     for (const auto id : bc.fixed)
-      for (AffineConstraints<double> *c : {&constraints, &newton_constraints})
+      for (AffineConstraints<double> *c : all)
         VectorTools::interpolate_boundary_values(
           mapping, dofs, id, zero, *c, kinematic);
 
@@ -196,13 +206,13 @@ namespace impinge
         std::vector<bool> mask(Layout::n_components, false);
         mask[Layout::velocity + normal_direction]     = true;
         mask[Layout::displacement + normal_direction] = true;
-        for (AffineConstraints<double> *c : {&constraints, &newton_constraints})
+        for (AffineConstraints<double> *c : all)
           VectorTools::interpolate_boundary_values(
             mapping, dofs, id, zero, *c, ComponentMask(mask));
       }
 
-    constraints.close();
-    newton_constraints.close();
+    for (AffineConstraints<double> *c : all)
+      c->close();
   }
 
   void
@@ -229,11 +239,10 @@ namespace impinge
     preconditioner_is_current = false;
     const double t_new = current_time + dt;
 
-    // Initial guess: the old state with the boundary values of t_new.
-    make_constraints(t_new);
-    owned_work = old;
-    constraints.distribute(owned_work);
-    current = owned_work;
+    // Initial guess: the old state; the first update brings the boundary
+    // values of t_new (increment_constraints).
+    make_constraints(t_new, current_time);
+    current = old;
 
     newton_iterations = 0;
     linear_iterations = 0;
@@ -250,15 +259,19 @@ namespace impinge
     const double initial_residual = reference_residual;
     residuals.push_back(residual);
     const auto &np = prm.newton;
-    bool converged =
-      residual <= np.absolute_residual_tolerance;
+    // At least one update: it carries the new boundary values, which the
+    // residual of the guess does not see (constrained rows are zero).
+    bool converged = false;
 
     while (!converged && newton_iterations < np.max_iterations)
       {
-        assemble(true, dt);
+        const bool first = newton_iterations == 0;
+        const AffineConstraints<double> &update_constraints =
+          first ? increment_constraints : newton_constraints;
+        assemble(true, dt, &update_constraints);
         update = 0.;
         linear_iterations += solve_linear_system(dt, update);
-        newton_constraints.distribute(update);
+        update_constraints.distribute(update);
         ++newton_iterations;
 
         // Backtracking line search on |R|.
@@ -271,13 +284,19 @@ namespace impinge
             trial.add(alpha, update);
             current = trial;
             trial_residual = assemble(false, dt);
-            if (!np.line_search || trial_residual < residual ||
+            // The first update must be taken whole: it carries the
+            // boundary values.
+            if (first || !np.line_search || trial_residual < residual ||
                 ls >= np.max_line_search_steps)
               break;
             alpha *= 0.5;
           }
         residual = trial_residual;
         residuals.push_back(residual);
+        if (np.verbose)
+          pcout << "    newton " << newton_iterations << " |R| " << residual
+                << " alpha " << alpha << " |dx| " << update.l2_norm()
+                << std::endl;
 
         const double update_norm = alpha * update.l2_norm();
         const double x_norm      = trial.l2_norm();

@@ -103,6 +103,7 @@ namespace impinge
       unsigned int max_iterations              = 20;
       bool         line_search                 = true;
       unsigned int max_line_search_steps       = 6;
+      bool         verbose                     = false;
 
       static void declare_parameters(dealii::ParameterHandler &prm);
       void        parse_parameters(dealii::ParameterHandler &prm);

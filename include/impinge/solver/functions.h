@@ -46,6 +46,23 @@ namespace impinge
   private:
     ParsedVectorFunction displacement, velocity;
   };
+
+  /** The change of a FieldFunction from t_old to t_new: the Dirichlet
+   * increment of a time step. */
+  class FieldIncrementFunction : public dealii::Function<dim>
+  {
+  public:
+    FieldIncrementFunction(const Parameters::VectorFunction &displacement,
+                           const Parameters::VectorFunction &velocity,
+                           double                            t_old,
+                           double                            t_new);
+
+    double value(const dealii::Point<dim> &p,
+                 const unsigned int        component) const override;
+
+  private:
+    FieldFunction at_old, at_new;
+  };
 } // namespace impinge
 
 #endif

@@ -84,13 +84,17 @@ namespace impinge
   private:
     // --- setup (simulator.cc)
     void setup_dofs();
-    void make_constraints(double t);
+    /** Constraints for the step t_old -> t_new (both equal outside a
+     * step). */
+    void make_constraints(double t_new, double t_old);
     void apply_initial_conditions();
 
     // --- assembly (assembly.cc)
     /** Assemble -R(x) into system_rhs and, if requested, J = dR/dx into
      * system_matrix, for the step t_old -> t_old + dt. Returns |R|. */
-    double assemble(bool with_matrix, double dt);
+    double assemble(bool with_matrix, double dt,
+                    const dealii::AffineConstraints<double> *matrix_constraints =
+                      nullptr);
     /** Boundary power terms of the step (external work, absorbed power). */
     void   integrate_boundary_power(double dt, double &external_power,
                                     double &absorbed_power) const;
@@ -133,6 +137,10 @@ namespace impinge
     dealii::AffineConstraints<double> constraints;
     /** Hanging nodes and homogeneous Dirichlet rows: Newton updates. */
     dealii::AffineConstraints<double> newton_constraints;
+    /** Hanging nodes and the Dirichlet increment g(t_new) - g(t_old): the
+     * first Newton update of a step, which carries the new boundary values
+     * into the interior smoothly instead of as a one-cell boundary layer. */
+    dealii::AffineConstraints<double> increment_constraints;
 
     BlockMatrix system_matrix;
     BlockVector system_rhs;
