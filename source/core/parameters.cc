@@ -342,8 +342,10 @@ namespace impinge
       prm.declare_entry("Relative residual tolerance",
                         "1e-10",
                         Patterns::Double(0., 1.),
-                        "Stop when |R| < tol |R_0| [-] (R_0: residual of the "
-                        "step's initial guess).");
+                        "Stop when |R| < tol R_ref [-]; R_ref is the largest "
+                        "residual of a step's initial guess so far in the run, "
+                        "so that steps starting near equilibrium do not chase "
+                        "round-off.");
       prm.declare_entry("Absolute residual tolerance",
                         "1e-14",
                         Patterns::Double(0.),

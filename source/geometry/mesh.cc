@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <vector>
 
 namespace impinge
 {
@@ -50,11 +51,20 @@ namespace impinge
       };
       const double z_min = p.with_solid ? -p.solid_height : 0.;
       const double z_max = p.with_fluid ? p.fluid_height : 0.;
-      const unsigned int nx = n_cells(p.width);
-      const unsigned int ny = (p.with_solid ? n_cells(p.solid_height) : 0) +
-                              (p.with_fluid ? n_cells(p.fluid_height) : 0);
+      // Cell counts per box, rounded, so that the interface lies exactly at
+      // z = 0 whatever the coarse cell size.
+      std::vector<std::vector<double>> steps(dim);
+      steps[0].assign(n_cells(p.width), p.width / n_cells(p.width));
+      if (p.with_solid)
+        steps[1].insert(steps[1].end(),
+                        n_cells(p.solid_height),
+                        p.solid_height / n_cells(p.solid_height));
+      if (p.with_fluid)
+        steps[1].insert(steps[1].end(),
+                        n_cells(p.fluid_height),
+                        p.fluid_height / n_cells(p.fluid_height));
       GridGenerator::subdivided_hyper_rectangle(triangulation,
-                                                {nx, ny},
+                                                steps,
                                                 Point<dim>(0., z_min),
                                                 Point<dim>(p.width, z_max));
 

@@ -210,11 +210,11 @@ namespace impinge
   {
     if (!prm.output.progress)
       return;
-    static double total_wall = 0.;
-    total_wall += wall_seconds;
-    const double left =
-      total_wall / std::max(current_time, 1e-300) *
-      std::max(0., prm.time_stepping.end_time - current_time);
+    const double elapsed = std::chrono::duration<double>(
+                             std::chrono::steady_clock::now() - run_start)
+                             .count();
+    const double left = elapsed / std::max(current_time, 1e-300) *
+                        std::max(0., prm.time_stepping.end_time - current_time);
     pcout << "step " << std::setw(5) << step_number << "  t* "
           << std::setw(10) << std::setprecision(4)
           << current_time * prm.physics.reference_velocity /
@@ -247,6 +247,24 @@ namespace impinge
           << " J, relative energy balance error " << energy_error
           << ", max von Mises " << s.max_von_mises << " Pa" << std::endl;
 
+    // One machine-readable line for contrib/benchmark_substrate.sh.
+    {
+      const auto times = timer.get_summary_data(TimerOutput::total_wall_time);
+      const auto get   = [&](const std::string &name) {
+        const auto it = times.find(name);
+        return it == times.end() ? 0. : it->second;
+      };
+      pcout << "benchmark: dofs " << dofs.n_dofs() << " cells "
+            << triangulation.n_global_active_cells() << " steps " << s.steps
+            << " newton " << s.newton_iterations << " linear "
+            << s.linear_iterations << " setup_s " << get("setup")
+            << " assembly_s "
+            << get("assembly (Jacobian)") + get("assembly (residual)")
+            << " preconditioner_s " << get("preconditioner setup")
+            << " solve_s " << get("linear solve") << " refinement_s "
+            << get("refinement") << " peak_memory_MB " << mem << std::endl;
+    }
+
     if (prm.output.summary_file.empty() ||
         Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
       return;
@@ -263,6 +281,8 @@ namespace impinge
         << "final elastic energy [J]: " << sci(s.last.elastic_energy) << '\n'
         << "external work [J]: " << sci(s.external_work) << '\n'
         << "absorbed energy [J]: " << sci(s.absorbed_energy) << '\n'
+        << "energy change by mesh adaptation [J]: "
+        << sci(s.adaptation_energy, 2) << '\n'
         ;
     const bool quasi_static = prm.time_stepping.quasi_static;
     if (!quasi_static)

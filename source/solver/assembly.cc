@@ -7,6 +7,7 @@
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
+#include <impinge/core/sacado_sfad.h>
 #include <impinge/geometry/mesh.h>
 #include <impinge/physics/solid_kernels.h>
 #include <impinge/solver/block_preconditioner.h>
@@ -335,30 +336,46 @@ namespace impinge
                 faces.emplace_back(f, false);
             }
 
+        // The residual of the cell with AD numbers of type AD: their
+        // derivatives give the exact cell Jacobian.
+        const auto linearize = [&](auto ad_zero) {
+          using AD = decltype(ad_zero);
+          std::vector<AD> xa(n), Ra(n);
+          for (unsigned int i = 0; i < n; ++i)
+            xa[i] = AD(n, i, x[i]);
+          solid_cell_residual(fev, component, xa, x_old, body, ctx, Ra);
+          for (const auto &[f, absorbing] : faces)
+            {
+              ffev.reinit(cell, f);
+              if (!absorbing)
+                weighted_values(traction.get(),
+                                ffev.get_quadrature_points(),
+                                current_time,
+                                current_time + dt,
+                                ctx.theta,
+                                face_traction);
+              solid_face_residual(
+                ffev, component, xa, x_old, face_traction, absorbing, ctx, Ra);
+            }
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              cell_rhs[i] = -Ra[i].val();
+              for (unsigned int j = 0; j < n; ++j)
+                cell_matrix(i, j) = Ra[i].dx(j);
+            }
+        };
+
         if (with_matrix)
           {
-            ADHelper ad(n, n);
-            ad.register_dof_values(x);
-            const std::vector<ADNumber> &xa = ad.get_sensitive_dof_values();
-            std::vector<ADNumber>        Ra(n);
-            solid_cell_residual(fev, component, xa, x_old, body, ctx, Ra);
-            for (const auto &[f, absorbing] : faces)
-              {
-                ffev.reinit(cell, f);
-                if (!absorbing)
-                  weighted_values(traction.get(),
-                                  ffev.get_quadrature_points(),
-                                  current_time,
-                                  current_time + dt,
-                                  ctx.theta,
-                                  face_traction);
-                solid_face_residual(
-                  ffev, component, xa, x_old, face_traction, absorbing, ctx, Ra);
-              }
-            ad.register_residual_vector(Ra);
-            ad.compute_residual(cell_rhs);
-            ad.compute_linearization(cell_matrix);
-            cell_rhs *= -1.;
+            // Statically sized AD numbers for the default elements
+            // (Q2/Q2/Q1/Q1: 44 DoFs per cell; all Q1: 24), dynamically
+            // sized ones otherwise.
+            if (n == 44)
+              linearize(Sacado::Fad::SFad<double, 44>());
+            else if (n == 24)
+              linearize(Sacado::Fad::SFad<double, 24>());
+            else
+              linearize(ADNumber());
             cm.distribute_local_to_global(
               cell_matrix, cell_rhs, local_dofs, system_matrix, system_rhs);
           }

@@ -42,13 +42,26 @@ namespace impinge
     const auto &Auv = J.block(displacement_block, velocity_block);
     const auto &Auu = J.block(displacement_block, displacement_block);
 
-    auxiliary.reinit(Auu);
     if (quasi_static)
       {
-        // v from the kinematic rows: -A_uv = theta rho M is positive.
-        auxiliary.copy_from(Auv);
-        auxiliary *= -1.;
-        build_amg(amg_first, Avu, true);
+        // u from the momentum rows (K = A_vu), v from the kinematic rows
+        // (-A_uv = theta rho M). Constrained rows are empty in these blocks:
+        // their diagonal lives in A_vv and A_uu, so copy it in.
+        const auto with_constrained_diagonal =
+          [](TrilinosWrappers::SparseMatrix       &target,
+             const TrilinosWrappers::SparseMatrix &source,
+             const TrilinosWrappers::SparseMatrix &diagonal,
+             const double                          sign) {
+            target.copy_from(source);
+            target *= sign;
+            for (const auto i : target.locally_owned_range_indices())
+              if (target.diag_element(i) == 0.)
+                target.set(i, i, diagonal.diag_element(i));
+            target.compress(VectorOperation::insert);
+          };
+        with_constrained_diagonal(stiffness, Avu, Avv, 1.);
+        with_constrained_diagonal(auxiliary, Auv, Auu, -1.);
+        build_amg(amg_first, stiffness, true);
         build_amg(amg_second, auxiliary, false);
       }
     else
@@ -132,7 +145,7 @@ namespace impinge
       mapping, dofs, support, fe.component_mask(FEValuesExtractors::Vector(displacement)));
 
     // Component of each locally owned DoF of the displacement block. The
-    // velocity block has the same numbering (same element, component-wise
+    // velocity block has the same numbering (same element, block-wise
     // renumbering), so the same constant modes serve both.
     std::vector<unsigned int> component(owned_u.n_elements(), 0);
     for (unsigned int d = 0; d < dim; ++d)

@@ -93,6 +93,8 @@ namespace impinge
             cell->clear_coarsen_flag();
         }
 
+    const StepQuantities before = compute_step_quantities();
+
     // The only time level that must survive is the current (= old) state.
     parallel::distributed::SolutionTransfer<dim, BlockVector> transfer(dofs);
     triangulation.prepare_coarsening_and_refinement();
@@ -105,6 +107,11 @@ namespace impinge
     constraints.distribute(owned_work);
     current = owned_work;
     old     = owned_work;
+
+    const StepQuantities after = compute_step_quantities();
+    stats.adaptation_energy += after.kinetic_energy + after.elastic_energy -
+                               before.kinetic_energy - before.elastic_energy;
+    stats.last = after;
 
     preconditioner.reset();
     preconditioner_is_current = false;

@@ -189,7 +189,7 @@ namespace impinge
                     std::abs(tangent[0]) < 1e-10 * tangent.norm() ? 0 :
                     std::abs(tangent[1]) < 1e-10 * tangent.norm() ? 1 :
                                                                     2;
-                  if (d == 2)
+                  if (d == 2 || (normal_direction >= 0 && d != normal_direction))
                     misaligned = 1;
                   else
                     normal_direction = d;
@@ -198,9 +198,18 @@ namespace impinge
         if (Utilities::MPI::max(misaligned, mpi_communicator) > 0)
           throw ExcInvalidInput("Boundary id " + std::to_string(id) +
                                 " listed in <Boundary conditions/Roller> is "
-                                "not aligned with x or y.");
-        normal_direction =
+                                "not aligned with x or y, or mixes both.");
+        const int any_direction =
           Utilities::MPI::max(normal_direction, mpi_communicator);
+        const int min_direction = Utilities::MPI::min(
+          normal_direction < 0 ? any_direction : normal_direction,
+          mpi_communicator);
+        if (any_direction != min_direction)
+          throw ExcInvalidInput("Boundary id " + std::to_string(id) +
+                                " listed in <Boundary conditions/Roller> "
+                                "holds faces normal to x and faces normal to "
+                                "y; give them separate ids.");
+        normal_direction = any_direction;
         if (normal_direction < 0)
           continue;
         std::vector<bool> mask(Layout::n_components, false);
@@ -340,6 +349,7 @@ namespace impinge
       setup();
 
     const auto &ts = prm.time_stepping;
+    run_start      = std::chrono::steady_clock::now();
     write_time_series_row();
     if (prm.output.step_interval > 0 || prm.output.time_interval > 0.)
       write_vtu();
@@ -383,7 +393,8 @@ namespace impinge
           stats.max_energy_error =
             std::max(stats.max_energy_error,
                      std::abs(energy - stats.initial_energy -
-                              stats.external_work + stats.absorbed_energy));
+                              stats.external_work + stats.absorbed_energy -
+                              stats.adaptation_energy));
           stats.max_von_mises =
             std::max(stats.max_von_mises, stats.last.max_von_mises);
           stats.max_displacement =

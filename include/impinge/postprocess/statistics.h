@@ -30,6 +30,9 @@ namespace impinge
     double max_energy_error     = 0.; ///< max |E - E_0 - W_ext + W_abs| [J]
     double external_work        = 0.; ///< tractions, gravity, body force [J]
     double absorbed_energy      = 0.; ///< through the dashpots [J]
+    /** Change of kinetic + elastic energy by the interpolation of the
+     * solution onto adapted meshes [J]; part of the balance. */
+    double adaptation_energy    = 0.;
     double peak_absorbed_power  = 0.; ///< [W]
     double time_of_peak_absorbed_power = 0.; ///< [s]
     double max_von_mises        = 0.; ///< over the run [Pa]

@@ -20,7 +20,8 @@ namespace impinge
    *
    * Dynamic runs: the kinematic rows are rho M (u/dt - theta v), the momentum
    * rows rho M v/dt + theta K u + ..., with the same consistent mass M. Then
-   * A_uv A_vv^{-1} = -theta dt I exactly, so the Schur complement of the
+   * A_uv A_vv^{-1} = -theta dt I exactly (up to the dashpot terms that
+   * absorbing boundaries add to A_vv), so the Schur complement of the
    * velocity block is S = A_uu + theta dt A_vu: an elasticity operator
    * rho M/dt + theta^2 dt K, which ML AMG with rigid-body near-null-space modes
    * handles with iteration counts independent of the mesh. The preconditioner
@@ -28,7 +29,10 @@ namespace impinge
    * solves FGMRES would converge in two iterations.
    *
    * Quasi-static runs: the momentum rows hold K only; u is obtained from the
-   * momentum rows (AMG on K) and v from the kinematic rows (AMG on the mass).
+   * momentum rows (AMG on K = A_vu) and v from the kinematic rows (AMG on the
+   * mass -A_uv). Constrained rows have their unit diagonal in A_vv and A_uu,
+   * so these off-diagonal blocks get that diagonal copied in before AMG sees
+   * them.
    *
    * The pressure and phase-field rows, trivial in solid cells, get Jacobi.
    */
@@ -67,6 +71,8 @@ namespace impinge
 
     /** S (dynamic) or the positive mass -A_uv (quasi-static). */
     dealii::TrilinosWrappers::SparseMatrix     auxiliary;
+    /** K = A_vu with the constrained diagonal (quasi-static only). */
+    dealii::TrilinosWrappers::SparseMatrix     stiffness;
     dealii::TrilinosWrappers::PreconditionAMG  amg_first, amg_second;
     dealii::TrilinosWrappers::PreconditionJacobi jacobi_p, jacobi_phi;
     mutable dealii::TrilinosWrappers::MPI::Vector tmp;

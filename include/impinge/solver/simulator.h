@@ -22,6 +22,7 @@
 
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
+#include <chrono>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -173,6 +174,7 @@ namespace impinge
     // Per-step counters.
     unsigned int newton_iterations = 0;
     double       reference_residual = 0.; ///< largest initial |R| so far
+    std::chrono::steady_clock::time_point run_start;
     unsigned int linear_iterations = 0;
   };
 } // namespace impinge
