@@ -5,7 +5,9 @@
 #   steps    time steps per run, default 3
 # The axisymmetric Ti-6Al-4V substrate (4 x 5 coarse cells of 0.5 mm) under
 # a Gaussian surface pressure, refined globally or adaptively, on NP ranks
-# (default 2). Prints one table row per run: DoFs, seconds for setup,
+# (default 2). The time step follows the finest cell at a P-wave Courant
+# number c_P dt / h = 1 (dt = 10 ns on level 3, halved per level), as a
+# CFL-controlled run refines in space and time together. Prints one table row per run: DoFs, seconds for setup,
 # assembly, preconditioner setup and Krylov solve, Newton and linear
 # iterations, peak memory. Nothing here is part of the test suite.
 set -e
@@ -29,6 +31,8 @@ write_case()
   set Kelly field = velocity
   set Refinement regions = 0, -2.5e-4, 2.5e-4, 0, 6"
   fi
+  local dt
+  dt=$(/usr/bin/python3 -c "print(1e-8 / 2 ** ($max_level - 3))")
   local method="fgmres"
   [ "$solver" = direct ] && method="direct"
   cat > "$file" <<PRM
@@ -45,8 +49,8 @@ subsection Mesh refinement
 $adapt
 end
 subsection Time stepping
-  set Time step = 2.5e-9
-  set End time  = $(/usr/bin/python3 -c "print($steps * 2.5e-9)")
+  set Time step = $dt
+  set End time  = $(/usr/bin/python3 -c "print($steps * $dt)")
 end
 subsection Linear solver
   set Method        = $method

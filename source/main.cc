@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 namespace
@@ -44,7 +45,24 @@ main(int argc, char *argv[])
           ParameterHandler prm;
           impinge::Parameters::All::declare_parameters(prm);
           if (root)
-            prm.print_parameters(std::cout, ParameterHandler::Text);
+            {
+              // Defaults with their documentation, as a valid .prm file,
+              // then the pattern (allowed values) of every entry.
+              prm.print_parameters(std::cout,
+                                   ParameterHandler::OutputStyle(
+                                     ParameterHandler::PRM |
+                                     ParameterHandler::KeepDeclarationOrder));
+              std::cout << "\n# Allowed values of each entry\n"
+                        << "# ----------------------------\n";
+              std::ostringstream patterns;
+              prm.print_parameters(patterns,
+                                   ParameterHandler::OutputStyle(
+                                     ParameterHandler::Description |
+                                     ParameterHandler::KeepDeclarationOrder));
+              std::istringstream lines(patterns.str());
+              for (std::string line; std::getline(lines, line);)
+                std::cout << "# " << line << '\n';
+            }
           return 0;
         }
       if (!a.empty() && a[0] == '-')

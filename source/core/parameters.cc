@@ -340,7 +340,7 @@ namespace impinge
     {
       prm.enter_subsection("Newton");
       prm.declare_entry("Relative residual tolerance",
-                        "1e-10",
+                        "1e-8",
                         Patterns::Double(0., 1.),
                         "Stop when |R| < tol R_ref [-]; R_ref is the largest "
                         "residual of a step's initial guess so far in the run, "
@@ -352,9 +352,11 @@ namespace impinge
                         "Stop when |R| is below this (units of the residual, "
                         "N for the momentum rows).");
       prm.declare_entry("Update tolerance",
-                        "1e-10",
+                        "1e-8",
                         Patterns::Double(0., 1.),
-                        "Stop when |dx| < tol |x| [-].");
+                        "Stop when |dx_k| < tol |dx_1| [-], dx_1 being the "
+                        "first update of the step (the step's change); "
+                        "checked from the second iteration on.");
       prm.declare_entry("Maximum iterations",
                         "20",
                         Patterns::Integer(1, 1000),
@@ -425,7 +427,7 @@ namespace impinge
                         Patterns::Double(0., 1.),
                         "ML aggregation threshold [-].");
       prm.declare_entry("AMG smoother sweeps",
-                        "2",
+                        "4",
                         Patterns::Integer(1, 10),
                         "ML smoother sweeps per level [-].");
       prm.leave_subsection();

@@ -257,6 +257,7 @@ namespace impinge
     linear_iterations = 0;
     std::vector<double> residuals;
 
+    double      first_update_norm = 0.;
     BlockVector update(owned_partitioning, mpi_communicator);
     BlockVector trial(owned_partitioning, mpi_communicator);
 
@@ -307,13 +308,19 @@ namespace impinge
                 << " alpha " << alpha << " |dx| " << update.l2_norm()
                 << std::endl;
 
+        // The update criterion compares with the first update of the step,
+        // which carries the step's whole change: the residual alone has a
+        // round-off floor set by the size of the terms (rho v/dt), not by
+        // their sum.
         const double update_norm = alpha * update.l2_norm();
-        const double x_norm      = trial.l2_norm();
+        if (first)
+          first_update_norm = update_norm;
         converged =
           residual <= std::max(np.absolute_residual_tolerance,
                                np.relative_residual_tolerance *
                                  initial_residual) ||
-          update_norm <= np.update_tolerance * std::max(x_norm, 1e-300);
+          (!first &&
+           update_norm <= np.update_tolerance * first_update_norm);
         if (!std::isfinite(residual))
           break;
       }

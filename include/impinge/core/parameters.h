@@ -97,9 +97,9 @@ namespace impinge
     /** Subsection "Newton". */
     struct Newton
     {
-      double       relative_residual_tolerance = 1e-10;
+      double       relative_residual_tolerance = 1e-8;
       double       absolute_residual_tolerance = 1e-14;
-      double       update_tolerance            = 1e-10; ///< relative to |x|
+      double       update_tolerance            = 1e-8; ///< relative to |dx_1|
       unsigned int max_iterations              = 20;
       bool         line_search                 = true;
       unsigned int max_line_search_steps       = 6;
@@ -118,7 +118,7 @@ namespace impinge
       unsigned int max_iterations     = 1000;
       unsigned int gmres_restart      = 100;
       double       amg_threshold      = 0.02;
-      unsigned int amg_smoother_sweeps = 2;
+      unsigned int amg_smoother_sweeps = 4;
 
       static void declare_parameters(dealii::ParameterHandler &prm);
       void        parse_parameters(dealii::ParameterHandler &prm);
