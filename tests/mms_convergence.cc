@@ -218,33 +218,23 @@ main(int argc, char **argv)
           const ComponentSelectFunction<dim> mask(
             {Layout::displacement, Layout::displacement + dim},
             Layout::n_components);
-          Vector<float> cellwise(
-            simulator.dof_handler().get_triangulation().n_active_cells());
           const QGauss<dim> quadrature(4);
-          VectorTools::integrate_difference(MappingQ<dim>(1),
-                                            simulator.dof_handler(),
-                                            simulator.solution(),
-                                            exact,
-                                            cellwise,
-                                            quadrature,
-                                            VectorTools::L2_norm,
-                                            &mask);
-          const double l2 = VectorTools::compute_global_error(
-            simulator.dof_handler().get_triangulation(),
-            cellwise,
-            VectorTools::L2_norm);
-          VectorTools::integrate_difference(MappingQ<dim>(1),
-                                            simulator.dof_handler(),
-                                            simulator.solution(),
-                                            exact,
-                                            cellwise,
-                                            quadrature,
-                                            VectorTools::H1_seminorm,
-                                            &mask);
-          const double h1 = VectorTools::compute_global_error(
-            simulator.dof_handler().get_triangulation(),
-            cellwise,
-            VectorTools::H1_seminorm);
+          const auto        error = [&](const VectorTools::NormType norm) {
+            Vector<float> cellwise(
+              simulator.dof_handler().get_triangulation().n_active_cells());
+            VectorTools::integrate_difference(MappingQ<dim>(1),
+                                              simulator.dof_handler(),
+                                              simulator.solution(),
+                                              exact,
+                                              cellwise,
+                                              quadrature,
+                                              norm,
+                                              &mask);
+            return VectorTools::compute_global_error(
+              simulator.dof_handler().get_triangulation(), cellwise, norm);
+          };
+          const double l2 = error(VectorTools::L2_norm);
+          const double h1 = error(VectorTools::H1_seminorm);
           out << "  1/" << std::setw(3) << std::left << (2u << r) << std::right
               << "  " << std::scientific << std::setprecision(3) << l2;
           if (r > 1)

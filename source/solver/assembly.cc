@@ -21,10 +21,11 @@ namespace impinge
 
   namespace
   {
-    using ADHelper = Differentiation::AD::ResidualLinearization<
-      Differentiation::AD::NumberTypes::sacado_dfad,
-      double>;
-    using ADNumber = typename ADHelper::ad_type;
+    /** Dynamically sized forward AD number, for elements other than the
+     * defaults. */
+    using ADNumber = Differentiation::AD::NumberTraits<
+      double,
+      Differentiation::AD::NumberTypes::sacado_dfad>::ad_type;
 
     /** Data of one step that the pointwise residual needs. */
     struct StepContext
@@ -336,14 +337,10 @@ namespace impinge
                 faces.emplace_back(f, false);
             }
 
-        // The residual of the cell with AD numbers of type AD: their
-        // derivatives give the exact cell Jacobian.
-        const auto linearize = [&](auto ad_zero) {
-          using AD = decltype(ad_zero);
-          std::vector<AD> xa(n), Ra(n);
-          for (unsigned int i = 0; i < n; ++i)
-            xa[i] = AD(n, i, x[i]);
-          solid_cell_residual(fev, component, xa, x_old, body, ctx, Ra);
+        // The residual of the cell and its boundary faces, for any number
+        // type: double for residual-only passes, AD numbers for the Jacobian.
+        const auto cell_residual = [&](const auto &xs, auto &Rs) {
+          solid_cell_residual(fev, component, xs, x_old, body, ctx, Rs);
           for (const auto &[f, absorbing] : faces)
             {
               ffev.reinit(cell, f);
@@ -355,8 +352,18 @@ namespace impinge
                                 ctx.theta,
                                 face_traction);
               solid_face_residual(
-                ffev, component, xa, x_old, face_traction, absorbing, ctx, Ra);
+                ffev, component, xs, x_old, face_traction, absorbing, ctx, Rs);
             }
+        };
+
+        // With AD numbers of type AD the derivatives of the residual are
+        // the exact cell Jacobian.
+        const auto linearize = [&](auto ad_zero) {
+          using AD = decltype(ad_zero);
+          std::vector<AD> xa(n), Ra(n);
+          for (unsigned int i = 0; i < n; ++i)
+            xa[i] = AD(n, i, x[i]);
+          cell_residual(xa, Ra);
           for (unsigned int i = 0; i < n; ++i)
             {
               cell_rhs[i] = -Ra[i].val();
@@ -381,20 +388,7 @@ namespace impinge
           }
         else
           {
-            solid_cell_residual(fev, component, x, x_old, body, ctx, R);
-            for (const auto &[f, absorbing] : faces)
-              {
-                ffev.reinit(cell, f);
-                if (!absorbing)
-                  weighted_values(traction.get(),
-                                  ffev.get_quadrature_points(),
-                                  current_time,
-                                  current_time + dt,
-                                  ctx.theta,
-                                  face_traction);
-                solid_face_residual(
-                  ffev, component, x, x_old, face_traction, absorbing, ctx, R);
-              }
+            cell_residual(x, R);
             for (unsigned int i = 0; i < n; ++i)
               cell_rhs[i] = -R[i];
             newton_constraints.distribute_local_to_global(cell_rhs,
