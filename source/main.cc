@@ -85,8 +85,8 @@ main(int argc, char *argv[])
 
   try
     {
-      ParameterHandler          prm;
-      impinge::Parameters::All  parameters;
+      ParameterHandler         prm;
+      impinge::Parameters::All parameters;
       parameters.read(input, prm);
       impinge::Simulator simulator(parameters, MPI_COMM_WORLD);
       simulator.run();

@@ -14,19 +14,19 @@
 #include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>
 
-#include <deal.II/lac/vector.h>
-
 #include <deal.II/fe/mapping_q.h>
+
+#include <deal.II/lac/vector.h>
 
 #include <deal.II/numerics/vector_tools.h>
 
 #include <impinge/physics/solid_kernels.h>
 #include <impinge/solver/simulator.h>
 
-#include "tests.h"
-
 #include <cmath>
 #include <sstream>
+
+#include "tests.h"
 
 using namespace dealii;
 using namespace impinge;
@@ -43,17 +43,27 @@ namespace
     bool             dynamic;
   };
 
-  double g(const Case &c, const double t) { return c.dynamic ? 1. + t + t * t : t; }
-  double g_tt(const Case &c) { return c.dynamic ? 2. : 0.; }
+  double
+  g(const Case &c, const double t)
+  {
+    return c.dynamic ? 1. + t + t * t : t;
+  }
+  double
+  g_tt(const Case &c)
+  {
+    return c.dynamic ? 2. : 0.;
+  }
 
-  Tensor<1, dim> U(const Point<dim> &p)
+  Tensor<1, dim>
+  U(const Point<dim> &p)
   {
     const double x = p[0], y = p[1];
     return Tensor<1, dim>({a * std::sin(M_PI * x) * std::cos(M_PI * y),
                            a * std::cos(M_PI * x) * std::sin(M_PI * y)});
   }
 
-  Tensor<2, dim> grad_U(const Point<dim> &p)
+  Tensor<2, dim>
+  grad_U(const Point<dim> &p)
   {
     const double   x = p[0], y = p[1];
     const double   cc = std::cos(M_PI * x) * std::cos(M_PI * y);
@@ -66,12 +76,15 @@ namespace
     return G;
   }
 
-  Tensor<2, 3> first_piola(const Case &c, const Point<dim> &p, const double t)
+  Tensor<2, 3>
+  first_piola(const Case &c, const Point<dim> &p, const double t)
   {
     using namespace SolidKernels;
-    const auto F = deformation_gradient(lifted_gradient(
-      Tensor<2, dim>(g(c, t) * grad_U(p)), g(c, t) * U(p)[0], p[0],
-      c.coordinates));
+    const auto F =
+      deformation_gradient(lifted_gradient(Tensor<2, dim>(g(c, t) * grad_U(p)),
+                                           g(c, t) * U(p)[0],
+                                           p[0],
+                                           c.coordinates));
     return svk_first_piola(F, lambda, mu);
   }
 
@@ -79,8 +92,12 @@ namespace
   class BodyForce : public Function<dim>
   {
   public:
-    BodyForce(const Case &c) : Function<dim>(dim), c(c) {}
-    double value(const Point<dim> &p, const unsigned int component) const override
+    BodyForce(const Case &c)
+      : Function<dim>(dim)
+      , c(c)
+    {}
+    double
+    value(const Point<dim> &p, const unsigned int component) const override
     {
       const double h = 1e-5;
       const double t = this->get_time();
@@ -117,14 +134,19 @@ namespace
   {
   public:
     Exact(const Case &c, const double t)
-      : Function<dim>(Layout::n_components), c(c), t(t) {}
-    double value(const Point<dim> &p, const unsigned int k) const override
+      : Function<dim>(Layout::n_components)
+      , c(c)
+      , t(t)
+    {}
+    double
+    value(const Point<dim> &p, const unsigned int k) const override
     {
       if (k >= Layout::displacement && k < Layout::displacement + dim)
         return g(c, t) * U(p)[k - Layout::displacement];
       return 0.;
     }
-    Tensor<1, dim> gradient(const Point<dim> &p, const unsigned int k) const override
+    Tensor<1, dim>
+    gradient(const Point<dim> &p, const unsigned int k) const override
     {
       if (k >= Layout::displacement && k < Layout::displacement + dim)
         return g(c, t) * grad_U(p)[k - Layout::displacement];
@@ -140,11 +162,13 @@ namespace
   input(const Case &c, const unsigned int refinements)
   {
     const std::string u_expr =
-      c.dynamic ? "a*sin(pi*x)*cos(pi*y)*(1+t+t^2); a*cos(pi*x)*sin(pi*y)*(1+t+t^2)" :
-                  "a*sin(pi*x)*cos(pi*y)*t; a*cos(pi*x)*sin(pi*y)*t";
+      c.dynamic ?
+        "a*sin(pi*x)*cos(pi*y)*(1+t+t^2); a*cos(pi*x)*sin(pi*y)*(1+t+t^2)" :
+        "a*sin(pi*x)*cos(pi*y)*t; a*cos(pi*x)*sin(pi*y)*t";
     const std::string v_expr =
-      c.dynamic ? "a*sin(pi*x)*cos(pi*y)*(1+2*t); a*cos(pi*x)*sin(pi*y)*(1+2*t)" :
-                  "a*sin(pi*x)*cos(pi*y); a*cos(pi*x)*sin(pi*y)";
+      c.dynamic ?
+        "a*sin(pi*x)*cos(pi*y)*(1+2*t); a*cos(pi*x)*sin(pi*y)*(1+2*t)" :
+        "a*sin(pi*x)*cos(pi*y); a*cos(pi*x)*sin(pi*y)";
     std::ostringstream s;
     s << "subsection Geometry\n"
       << "  set Coordinate system = "
@@ -192,7 +216,7 @@ int
 main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  auto &out = impinge_tests::output();
+  auto                            &out = impinge_tests::output();
 
   const std::vector<std::pair<std::string, Case>> cases = {
     {"planar static", {CoordinateSystem::planar, false}},
@@ -214,12 +238,12 @@ main(int argc, char **argv)
           simulator.set_body_force(std::make_shared<BodyForce>(c));
           simulator.run();
 
-          const Exact exact(c, simulator.time());
-          const ComponentSelectFunction<dim> mask(
-            {Layout::displacement, Layout::displacement + dim},
-            Layout::n_components);
-          const QGauss<dim> quadrature(4);
-          const auto        error = [&](const VectorTools::NormType norm) {
+          const Exact                        exact(c, simulator.time());
+          const ComponentSelectFunction<dim> mask({Layout::displacement,
+                                                   Layout::displacement + dim},
+                                                  Layout::n_components);
+          const QGauss<dim>                  quadrature(4);
+          const auto error = [&](const VectorTools::NormType norm) {
             Vector<float> cellwise(
               simulator.dof_handler().get_triangulation().n_active_cells());
             VectorTools::integrate_difference(MappingQ<dim>(1),

@@ -11,10 +11,10 @@
 
 #include <impinge/physics/solid_kernels.h>
 
-#include "tests.h"
-
 #include <cmath>
 #include <random>
+
+#include "tests.h"
 
 using namespace dealii;
 using namespace impinge;
@@ -27,7 +27,8 @@ namespace
   std::mt19937                           rng(42);
   std::uniform_real_distribution<double> uniform(-1., 1.);
 
-  Tensor<2, dim> random_gradient(const double scale)
+  Tensor<2, dim>
+  random_gradient(const double scale)
   {
     Tensor<2, dim> g;
     for (unsigned int i = 0; i < dim; ++i)
@@ -37,7 +38,9 @@ namespace
   }
 
   double
-  energy(const Tensor<2, dim> &grad_u, const double u_r, const double r,
+  energy(const Tensor<2, dim>  &grad_u,
+         const double           u_r,
+         const double           r,
          const CoordinateSystem c)
   {
     const auto F = deformation_gradient(lifted_gradient(grad_u, u_r, r, c));
@@ -47,9 +50,9 @@ namespace
   void
   report(const std::string &what, const double error, const double bound)
   {
-    impinge_tests::output() << what << " (error below " << bound
-                            << "): " << (error < bound ? "yes" : "NO")
-                            << std::endl;
+    impinge_tests::output()
+      << what << " (error below " << bound
+      << "): " << (error < bound ? "yes" : "NO") << std::endl;
   }
 
   /** P : delta F(w) equals d/de W(u + e w), for all test directions w:
@@ -77,7 +80,8 @@ namespace
                           (2. * h);
         max_error = std::max(max_error, std::abs(weak - fd) / P.norm());
       }
-    report(name + ": P : dF(w) = dW/du[w] by finite differences", max_error,
+    report(name + ": P : dF(w) = dW/du[w] by finite differences",
+           max_error,
            1e-6);
   }
 
@@ -86,7 +90,8 @@ namespace
   check_tangent()
   {
     using AD = Differentiation::AD::NumberTraits<
-      double, Differentiation::AD::NumberTypes::sacado_dfad>::ad_type;
+      double,
+      Differentiation::AD::NumberTypes::sacado_dfad>::ad_type;
     double max_error = 0.;
     for (unsigned int trial = 0; trial < 10; ++trial)
       {
@@ -128,7 +133,7 @@ int
 main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  auto &out = impinge_tests::output();
+  auto                            &out = impinge_tests::output();
 
   check_energy_derivative(CoordinateSystem::planar, "planar");
   check_energy_derivative(CoordinateSystem::axisymmetric, "axisymmetric");
@@ -139,23 +144,22 @@ main(int argc, char **argv)
     const double   a = 0.1;
     Tensor<2, dim> grad_u;
     grad_u[0][0] = a;
-    const auto H = lifted_gradient(grad_u, a * 0.7, 0.7,
-                                   CoordinateSystem::axisymmetric);
+    const auto H =
+      lifted_gradient(grad_u, a * 0.7, 0.7, CoordinateSystem::axisymmetric);
     const auto E = green_lagrange_strain(deformation_gradient(H));
-    out << "hoop strain E_tt of u_r = 0.1 r: " << E[2][2]
-        << " (exact 0.105)" << std::endl;
+    out << "hoop strain E_tt of u_r = 0.1 r: " << E[2][2] << " (exact 0.105)"
+        << std::endl;
     Tensor<2, dim> grad_v;
     grad_v[0][0] = 1.;
     out << "div of v = (r, 0): axisymmetric "
         << divergence(grad_v, 0.3, 0.3, CoordinateSystem::axisymmetric)
-        << ", planar "
-        << divergence(grad_v, 0.3, 0.3, CoordinateSystem::planar)
+        << ", planar " << divergence(grad_v, 0.3, 0.3, CoordinateSystem::planar)
         << std::endl;
   }
 
   // Symmetry of S and sigma.
   {
-    const auto F = deformation_gradient(lifted_gradient(
+    const auto F     = deformation_gradient(lifted_gradient(
       random_gradient(0.3), 0.05, 0.5, CoordinateSystem::axisymmetric));
     const auto S     = svk_second_piola(green_lagrange_strain(F), lambda, mu);
     const auto sigma = cauchy_stress(F, lambda, mu);
@@ -170,22 +174,28 @@ main(int argc, char **argv)
     double max_error = 0.;
     for (unsigned int trial = 0; trial < 20; ++trial)
       {
-        const auto F0 = deformation_gradient(lifted_gradient(
-          random_gradient(0.3), 0.1 * uniform(rng), 0.6,
-          CoordinateSystem::axisymmetric));
-        const auto F1 = deformation_gradient(lifted_gradient(
-          random_gradient(0.3), 0.1 * uniform(rng), 0.6,
-          CoordinateSystem::axisymmetric));
+        const auto F0 =
+          deformation_gradient(lifted_gradient(random_gradient(0.3),
+                                               0.1 * uniform(rng),
+                                               0.6,
+                                               CoordinateSystem::axisymmetric));
+        const auto F1 =
+          deformation_gradient(lifted_gradient(random_gradient(0.3),
+                                               0.1 * uniform(rng),
+                                               0.6,
+                                               CoordinateSystem::axisymmetric));
         const double dW =
           svk_energy_density(green_lagrange_strain(F1), lambda, mu) -
           svk_energy_density(green_lagrange_strain(F0), lambda, mu);
-        const double work = scalar_product(
-          svk_energy_conserving_stress(F0, F1, lambda, mu), F1 - F0);
-        max_error = std::max(max_error,
-                             std::abs(work - dW) / (lambda + 2. * mu));
+        const double work =
+          scalar_product(svk_energy_conserving_stress(F0, F1, lambda, mu),
+                         F1 - F0);
+        max_error =
+          std::max(max_error, std::abs(work - dW) / (lambda + 2. * mu));
       }
     report("energy-conserving stress: P_alg : (F1 - F0) = W1 - W0",
-           max_error, 1e-12);
+           max_error,
+           1e-12);
   }
 
   // A rigid rotation by 60 degrees carries no stress.
@@ -198,7 +208,8 @@ main(int argc, char **argv)
     R[1][1] = c;
     R[2][2] = 1.;
     report("rigid rotation: sigma = 0 relative to lambda + 2 mu",
-           cauchy_stress(R, lambda, mu).norm() / (lambda + 2. * mu), 1e-14);
+           cauchy_stress(R, lambda, mu).norm() / (lambda + 2. * mu),
+           1e-14);
   }
 
   // Uniaxial stretch F = diag(l, 1, 1): S_11 = (lambda + 2 mu) E_11,
@@ -208,8 +219,8 @@ main(int argc, char **argv)
     Tensor<2, 3> F;
     F[0][0] = l;
     F[1][1] = F[2][2] = 1.;
-    const auto S = svk_second_piola(green_lagrange_strain(F), lambda, mu);
-    const double err = std::abs(S[0][0] - (lambda + 2. * mu) * E11) +
+    const auto   S    = svk_second_piola(green_lagrange_strain(F), lambda, mu);
+    const double err  = std::abs(S[0][0] - (lambda + 2. * mu) * E11) +
                        std::abs(S[1][1] - lambda * E11) +
                        std::abs(S[2][2] - lambda * E11);
     report("uniaxial stretch 1.3: analytic S", err / (lambda * E11), 1e-14);
@@ -231,9 +242,9 @@ main(int argc, char **argv)
   // Dashpot power -rho (c_P v_n^2 + c_S v_t^2).
   {
     Tensor<1, dim> v, n;
-    v[0] = 0.3;
-    v[1] = -2.;
-    n[1] = -1.;
+    v[0]         = 0.3;
+    v[1]         = -2.;
+    n[1]         = -1.;
     const auto t = dashpot_traction(v, n, 4430., 6313., 3094.);
     out << "dashpot power t.v / (-rho): " << t * v / -4430.
         << " (exact 6313 * 4 + 3094 * 0.09 = " << 6313. * 4. + 3094. * 0.09

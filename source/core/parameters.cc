@@ -24,7 +24,8 @@ namespace impinge
       {
         std::set<types::boundary_id> ids;
         for (const auto &s : Utilities::split_string_list(text, ','))
-          ids.insert(static_cast<types::boundary_id>(Utilities::string_to_int(s)));
+          ids.insert(
+            static_cast<types::boundary_id>(Utilities::string_to_int(s)));
         return ids;
       }
 
@@ -96,13 +97,13 @@ namespace impinge
       coordinate_system = prm.get("Coordinate system") == "planar" ?
                             CoordinateSystem::planar :
                             CoordinateSystem::axisymmetric;
-      width            = prm.get_double("Width");
-      fluid_height     = prm.get_double("Fluid height");
-      solid_height     = prm.get_double("Solid height");
-      with_fluid       = prm.get_bool("Fluid region");
-      with_solid       = prm.get_bool("Solid region");
-      coarse_cell_size = prm.get_double("Coarse cell size");
-      mesh_file        = prm.get("Mesh file");
+      width             = prm.get_double("Width");
+      fluid_height      = prm.get_double("Fluid height");
+      solid_height      = prm.get_double("Solid height");
+      with_fluid        = prm.get_bool("Fluid region");
+      with_solid        = prm.get_bool("Solid region");
+      coarse_cell_size  = prm.get_double("Coarse cell size");
+      mesh_file         = prm.get("Mesh file");
       prm.leave_subsection();
 
       if (mesh_file.empty())
@@ -357,10 +358,11 @@ namespace impinge
                         "Stop when |dx_k| < tol |dx_1| [-], dx_1 being the "
                         "first update of the step (the step's change); "
                         "checked from the second iteration on.");
-      prm.declare_entry("Maximum iterations",
-                        "20",
-                        Patterns::Integer(1, 1000),
-                        "Newton iterations per step before the step fails [-].");
+      prm.declare_entry(
+        "Maximum iterations",
+        "20",
+        Patterns::Integer(1, 1000),
+        "Newton iterations per step before the step fails [-].");
       prm.declare_entry("Line search",
                         "true",
                         Patterns::Bool(),
@@ -382,13 +384,15 @@ namespace impinge
     Newton::parse_parameters(ParameterHandler &prm)
     {
       prm.enter_subsection("Newton");
-      relative_residual_tolerance = prm.get_double("Relative residual tolerance");
-      absolute_residual_tolerance = prm.get_double("Absolute residual tolerance");
-      update_tolerance            = prm.get_double("Update tolerance");
-      max_iterations              = prm.get_integer("Maximum iterations");
-      line_search                 = prm.get_bool("Line search");
-      max_line_search_steps       = prm.get_integer("Maximum line search steps");
-      verbose                     = prm.get_bool("Verbose");
+      relative_residual_tolerance =
+        prm.get_double("Relative residual tolerance");
+      absolute_residual_tolerance =
+        prm.get_double("Absolute residual tolerance");
+      update_tolerance      = prm.get_double("Update tolerance");
+      max_iterations        = prm.get_integer("Maximum iterations");
+      line_search           = prm.get_bool("Line search");
+      max_line_search_steps = prm.get_integer("Maximum line search steps");
+      verbose               = prm.get_bool("Verbose");
       prm.leave_subsection();
     }
 
@@ -496,14 +500,15 @@ namespace impinge
     Refinement::parse_parameters(ParameterHandler &prm)
     {
       prm.enter_subsection("Mesh refinement");
-      initial_global_refinements = prm.get_integer("Initial global refinements");
-      min_level                  = prm.get_integer("Minimum level");
-      max_level                  = prm.get_integer("Maximum level");
-      refine_fraction            = prm.get_double("Refine fraction");
-      coarsen_fraction           = prm.get_double("Coarsen fraction");
-      interval                   = prm.get_integer("Refinement interval");
-      kelly_field                = prm.get("Kelly field");
-      const std::string text     = prm.get("Refinement regions");
+      initial_global_refinements =
+        prm.get_integer("Initial global refinements");
+      min_level              = prm.get_integer("Minimum level");
+      max_level              = prm.get_integer("Maximum level");
+      refine_fraction        = prm.get_double("Refine fraction");
+      coarsen_fraction       = prm.get_double("Coarsen fraction");
+      interval               = prm.get_integer("Refinement interval");
+      kelly_field            = prm.get("Kelly field");
+      const std::string text = prm.get("Refinement regions");
       prm.leave_subsection();
 
       if (min_level > max_level)
@@ -520,7 +525,8 @@ namespace impinge
           if (v.size() != 5)
             input_error("Mesh refinement/Refinement regions",
                         "must hold boxes 'x0, y0, x1, y1, level' separated "
-                        "by ';', not '" + box + "'.");
+                        "by ';', not '" +
+                          box + "'.");
           RefinementRegion r;
           try
             {
@@ -586,16 +592,15 @@ namespace impinge
             catch (...)
               {
                 input_error(entry + "/Function constants",
-                            "holds a value that is not a number: '" + s +
-                              "'.");
+                            "holds a value that is not a number: '" + s + "'.");
               }
           }
         const auto parts = Utilities::split_string_list(f.expression, ';');
         if (parts.size() != dim)
           input_error(entry + "/Function expression",
                       "must have " + std::to_string(dim) +
-                        " components separated by ';', not '" +
-                        f.expression + "'.");
+                        " components separated by ';', not '" + f.expression +
+                        "'.");
         try
           {
             FunctionParser<dim> parser(dim);
@@ -625,23 +630,25 @@ namespace impinge
                         "0",
                         Patterns::List(Patterns::Integer(0, 255)),
                         "Normal components of v and u are zero (the axis "
-                        "carries v_r = u_r = 0)." + id_list_pattern_doc);
+                        "carries v_r = u_r = 0)." +
+                          id_list_pattern_doc);
       prm.declare_entry("Absorbing",
                         "",
                         Patterns::List(Patterns::Integer(0, 255)),
                         "Viscous dashpots t = -rho_s c_P (v.n) n - rho_s c_S "
-                        "(v - (v.n) n) that let P and S waves leave."
-                        + id_list_pattern_doc);
+                        "(v - (v.n) n) that let P and S waves leave." +
+                          id_list_pattern_doc);
       prm.declare_entry("Traction",
                         "",
                         Patterns::List(Patterns::Integer(0, 255)),
-                        "Nominal traction of <Traction function> [Pa]."
-                        + id_list_pattern_doc);
+                        "Nominal traction of <Traction function> [Pa]." +
+                          id_list_pattern_doc);
       prm.declare_entry("Prescribed displacement",
                         "",
                         Patterns::List(Patterns::Integer(0, 255)),
                         "u and v from <Displacement function> and <Velocity "
-                        "function>." + id_list_pattern_doc);
+                        "function>." +
+                          id_list_pattern_doc);
       prm.enter_subsection("Traction function");
       VectorFunction::declare_parameters(prm, "0; 0");
       prm.leave_subsection();
@@ -674,14 +681,16 @@ namespace impinge
       prm.leave_subsection();
       prm.leave_subsection();
 
-      check_function(traction_function, "Boundary conditions/Traction function");
+      check_function(traction_function,
+                     "Boundary conditions/Traction function");
       check_function(displacement_function,
                      "Boundary conditions/Displacement function");
       check_function(velocity_function,
                      "Boundary conditions/Velocity function");
 
       // A boundary has one kind of condition.
-      const std::vector<std::pair<std::string, const std::set<types::boundary_id> *>>
+      const std::vector<
+        std::pair<std::string, const std::set<types::boundary_id> *>>
         kinds = {{"Fixed", &fixed},
                  {"Roller", &roller},
                  {"Absorbing", &absorbing},
@@ -843,8 +852,8 @@ namespace impinge
         }
       catch (ExcInvalidInput &e)
         {
-          throw ExcInvalidInput("In parameter file '" + file + "': " +
-                                e.what());
+          throw ExcInvalidInput("In parameter file '" + file +
+                                "': " + e.what());
         }
       catch (dealii::ExceptionBase &e)
         {

@@ -19,7 +19,7 @@ namespace impinge
     {
       if (!p.mesh_file.empty())
         {
-          GridIn<dim> grid_in(triangulation);
+          GridIn<dim>   grid_in(triangulation);
           std::ifstream in(p.mesh_file);
           if (!in)
             throw ExcInvalidInput("The mesh file '" + p.mesh_file +
@@ -46,8 +46,8 @@ namespace impinge
         }
 
       const auto n_cells = [&](const double length) {
-        return std::max(1, static_cast<int>(std::round(length /
-                                                       p.coarse_cell_size)));
+        return std::max(
+          1, static_cast<int>(std::round(length / p.coarse_cell_size)));
       };
       const double z_min = p.with_solid ? -p.solid_height : 0.;
       const double z_max = p.with_fluid ? p.fluid_height : 0.;
@@ -78,7 +78,7 @@ namespace impinge
           for (const auto f : cell->face_indices())
             if (cell->face(f)->at_boundary())
               {
-                const Point<dim> c = cell->face(f)->center();
+                const Point<dim>   c = cell->face(f)->center();
                 types::boundary_id id;
                 if (std::abs(c[0]) < tol)
                   id = BoundaryId::axis;

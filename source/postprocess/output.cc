@@ -38,18 +38,18 @@ namespace impinge
     using namespace SolidKernels;
     const auto   cs     = prm.geometry.coordinate_system;
     const double lambda = prm.solid.lambda(), mu = prm.solid.mu();
-    const double rho    = prm.solid.density;
+    const double rho = prm.solid.density;
 
-    const QGauss<dim> quadrature(fe.degree + 1);
-    FEValues<dim>     fev(mapping,
+    const QGauss<dim>                quadrature(fe.degree + 1);
+    FEValues<dim>                    fev(mapping,
                       fe,
                       quadrature,
                       update_values | update_gradients |
                         update_quadrature_points | update_JxW_values);
     const FEValuesExtractors::Vector velocity(Layout::velocity);
     const FEValuesExtractors::Vector displacement(Layout::displacement);
-    std::vector<Tensor<1, dim>> v(quadrature.size()), u(quadrature.size());
-    std::vector<Tensor<2, dim>> grad_u(quadrature.size());
+    std::vector<Tensor<1, dim>>      v(quadrature.size()), u(quadrature.size());
+    std::vector<Tensor<2, dim>>      grad_u(quadrature.size());
 
     StepQuantities q;
     for (const auto &cell : dofs.active_cell_iterators())
@@ -66,15 +66,15 @@ namespace impinge
                 fev.JxW(k) * (cs == CoordinateSystem::axisymmetric ?
                                 2. * numbers::PI * r :
                                 1.);
-              const Tensor<2, 3> F =
-                deformation_gradient(lifted_gradient(grad_u[k], u[k][0], r, cs));
+              const Tensor<2, 3> F = deformation_gradient(
+                lifted_gradient(grad_u[k], u[k][0], r, cs));
               const Tensor<2, 3> E     = green_lagrange_strain(F);
               const Tensor<2, 3> sigma = cauchy_stress(F, lambda, mu);
               q.kinetic_energy += 0.5 * rho * (v[k] * v[k]) * w;
               q.elastic_energy += svk_energy_density(E, lambda, mu) * w;
               q.solid_volume += w;
               q.mean_cauchy_stress += sigma * w;
-              q.max_von_mises = std::max(q.max_von_mises, von_mises(sigma));
+              q.max_von_mises    = std::max(q.max_von_mises, von_mises(sigma));
               q.max_displacement = std::max(q.max_displacement, u[k].norm());
             }
         }
@@ -118,8 +118,8 @@ namespace impinge
           << (prm.geometry.coordinate_system == CoordinateSystem::axisymmetric ?
                 "axisymmetric" :
                 "planar")
-          << " solid, " << triangulation.n_global_active_cells()
-          << " cells, " << dofs.n_dofs() << " DoFs (";
+          << " solid, " << triangulation.n_global_active_cells() << " cells, "
+          << dofs.n_dofs() << " DoFs (";
     for (unsigned int b = 0; b < Layout::n_blocks; ++b)
       pcout << (b ? " + " : "") << owned_partitioning[b].size();
     pcout << "), " << Utilities::MPI::n_mpi_processes(mpi_communicator)
@@ -151,15 +151,15 @@ namespace impinge
   void
   Simulator::write_vtu()
   {
-    TimerOutput::Scope t(timer, "output");
+    TimerOutput::Scope       t(timer, "output");
     std::vector<std::string> names(dim, "velocity");
     for (unsigned int d = 0; d < dim; ++d)
       names.emplace_back("displacement");
     names.emplace_back("pressure");
     names.emplace_back("phase_field");
     std::vector<DataComponentInterpretation::DataComponentInterpretation>
-      interpretation(
-        2 * dim, DataComponentInterpretation::component_is_part_of_vector);
+      interpretation(2 * dim,
+                     DataComponentInterpretation::component_is_part_of_vector);
     interpretation.push_back(DataComponentInterpretation::component_is_scalar);
     interpretation.push_back(DataComponentInterpretation::component_is_scalar);
 
@@ -184,8 +184,12 @@ namespace impinge
     data_out.add_data_vector(partition, "partition");
     data_out.build_patches(mapping, fe.degree);
 
-    const std::string pvtu = data_out.write_vtu_with_pvtu_record(
-      prm.output.directory + "/", "solution", output_count, mpi_communicator, 5);
+    const std::string pvtu =
+      data_out.write_vtu_with_pvtu_record(prm.output.directory + "/",
+                                          "solution",
+                                          output_count,
+                                          mpi_communicator,
+                                          5);
     ++output_count;
     pvd_records.emplace_back(current_time, pvtu);
     if (prm.output.time_interval > 0.)
@@ -215,22 +219,22 @@ namespace impinge
                              .count();
     const double left = elapsed / std::max(current_time, 1e-300) *
                         std::max(0., prm.time_stepping.end_time - current_time);
-    pcout << "step " << std::setw(5) << step_number << "  t* "
-          << std::setw(10) << std::setprecision(4)
+    pcout << "step " << std::setw(5) << step_number << "  t* " << std::setw(10)
+          << std::setprecision(4)
           << current_time * prm.physics.reference_velocity /
                prm.physics.reference_length
           << "  dt " << sci(current_dt, 2) << "  newton " << newton_iterations
           << "  linear " << std::setw(4) << linear_iterations << "  dofs "
           << dofs.n_dofs() << "  wall " << std::fixed << std::setprecision(2)
-          << wall_seconds << " s  left " << std::setprecision(0) << left
-          << " s" << std::defaultfloat << std::setprecision(6) << std::endl;
+          << wall_seconds << " s  left " << std::setprecision(0) << left << " s"
+          << std::defaultfloat << std::setprecision(6) << std::endl;
   }
 
   void
   Simulator::write_summary() const
   {
-    const auto  &s  = stats;
-    const double E1 = s.last.kinetic_energy + s.last.elastic_energy;
+    const auto  &s     = stats;
+    const double E1    = s.last.kinetic_energy + s.last.elastic_energy;
     const double scale = std::max(s.max_energy, std::abs(s.external_work));
     const double energy_error = scale > 0. ? s.max_energy_error / scale : 0.;
     Utilities::System::MemoryStats memory;
@@ -238,9 +242,9 @@ namespace impinge
     const double mem =
       Utilities::MPI::max(memory.VmHWM / 1024., mpi_communicator);
 
-    pcout << "\nrun summary: " << s.steps << " steps, "
-          << s.newton_iterations << " Newton iterations (max "
-          << s.max_newton_per_step << " per step), " << s.linear_iterations
+    pcout << "\nrun summary: " << s.steps << " steps, " << s.newton_iterations
+          << " Newton iterations (max " << s.max_newton_per_step
+          << " per step), " << s.linear_iterations
           << " linear iterations, peak memory " << std::fixed
           << std::setprecision(1) << mem << " MB per rank" << std::defaultfloat
           << std::setprecision(6) << "\n  energy " << E1
@@ -282,8 +286,7 @@ namespace impinge
         << "external work [J]: " << sci(s.external_work) << '\n'
         << "absorbed energy [J]: " << sci(s.absorbed_energy) << '\n'
         << "energy change by mesh adaptation [J]: "
-        << sci(s.adaptation_energy, 2) << '\n'
-        ;
+        << sci(s.adaptation_energy, 2) << '\n';
     const bool quasi_static = prm.time_stepping.quasi_static;
     if (!quasi_static)
       out << "energy balance holds to 1e-6 (relative): "
@@ -316,8 +319,9 @@ namespace impinge
         double order = -1e300;
         for (unsigned int k = 1; k + 1 < r.size(); ++k)
           if (r[k + 1] > 1e-13 * r[0] && r[k] < r[k - 1])
-            order = std::max(order,
-                             std::log(r[k + 1] / r[k]) / std::log(r[k] / r[k - 1]));
+            order =
+              std::max(order,
+                       std::log(r[k + 1] / r[k]) / std::log(r[k] / r[k - 1]));
         if (order > -1e299)
           out << "Newton converges quadratically (order >= 1.8): "
               << (order >= 1.8 ? "yes" : "NO") << '\n';

@@ -16,7 +16,7 @@ namespace impinge
   {
     using namespace SolidKernels;
     const double lambda = prm.solid.lambda(), mu = prm.solid.mu();
-    const double r_tol  = 1e-12 * prm.geometry.width;
+    const double r_tol = 1e-12 * prm.geometry.width;
     for (unsigned int q = 0; q < computed.size(); ++q)
       {
         Tensor<2, dim> grad_u;
@@ -28,7 +28,7 @@ namespace impinge
         if (prm.geometry.coordinate_system == CoordinateSystem::axisymmetric &&
             r < r_tol)
           {
-            H = lifted_gradient(grad_u, 0., 1., CoordinateSystem::planar);
+            H       = lifted_gradient(grad_u, 0., 1., CoordinateSystem::planar);
             H[2][2] = grad_u[0][0]; // lim_{r->0} u_r/r
           }
         else
@@ -52,7 +52,8 @@ namespace impinge
   std::vector<DataComponentInterpretation::DataComponentInterpretation>
   StressPostprocessor::get_data_component_interpretation() const
   {
-    return std::vector<DataComponentInterpretation::DataComponentInterpretation>(
+    return std::vector<
+      DataComponentInterpretation::DataComponentInterpretation>(
       5, DataComponentInterpretation::component_is_scalar);
   }
 

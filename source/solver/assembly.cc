@@ -1,11 +1,11 @@
 #include <deal.II/base/quadrature_lib.h>
 
-#include <deal.II/differentiation/ad.h>
-
 #include <deal.II/fe/fe_values.h>
 
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
+
+#include <deal.II/differentiation/ad.h>
 
 #include <impinge/core/sacado_sfad.h>
 #include <impinge/geometry/mesh.h>
@@ -44,8 +44,7 @@ namespace impinge
     inline double
     geometric_weight(const Point<dim> &x, const CoordinateSystem c)
     {
-      return c == CoordinateSystem::axisymmetric ? 2. * numbers::PI * x[0] :
-                                                   1.;
+      return c == CoordinateSystem::axisymmetric ? 2. * numbers::PI * x[0] : 1.;
     }
 
     /** The fields at one quadrature point, from local DoF values. */
@@ -112,7 +111,7 @@ namespace impinge
         {
           const Point<dim> &X = fev.quadrature_point(q);
           const double      r = X[0];
-          const double      w = fev.JxW(q) * geometric_weight(X, ctx.coordinates);
+          const double w = fev.JxW(q) * geometric_weight(X, ctx.coordinates);
 
           const PointFields<Number> now = evaluate(fev, component, x, q);
           const PointFields<double> was = evaluate(fev, component, x_old, q);
@@ -132,10 +131,8 @@ namespace impinge
                                              ctx.mu);
           else
             P = theta * svk_first_piola(F, ctx.lambda, ctx.mu) +
-                Tensor<2, 3, Number>((1. - theta) *
-                                     svk_first_piola(F_old_d,
-                                                     ctx.lambda,
-                                                     ctx.mu));
+                Tensor<2, 3, Number>(
+                  (1. - theta) * svk_first_piola(F_old_d, ctx.lambda, ctx.mu));
 
           Tensor<1, dim, Number> v_eff;
           for (unsigned int d = 0; d < dim; ++d)
@@ -175,20 +172,20 @@ namespace impinge
     /** Boundary residual: applied tractions and absorbing dashpots. */
     template <typename Number>
     void
-    solid_face_residual(const FEFaceValues<dim>         &fev,
-                        const std::vector<unsigned int> &component,
-                        const std::vector<Number>       &x,
-                        const std::vector<double>       &x_old,
+    solid_face_residual(const FEFaceValues<dim>           &fev,
+                        const std::vector<unsigned int>   &component,
+                        const std::vector<Number>         &x,
+                        const std::vector<double>         &x_old,
                         const std::vector<Tensor<1, dim>> &traction,
-                        const bool                       absorbing,
-                        const StepContext               &ctx,
-                        std::vector<Number>             &R)
+                        const bool                         absorbing,
+                        const StepContext                 &ctx,
+                        std::vector<Number>               &R)
     {
       for (unsigned int q = 0; q < fev.n_quadrature_points; ++q)
         {
           const double w =
-            fev.JxW(q) * geometric_weight(fev.quadrature_point(q),
-                                          ctx.coordinates);
+            fev.JxW(q) *
+            geometric_weight(fev.quadrature_point(q), ctx.coordinates);
           Tensor<1, dim, Number> t;
           if (absorbing)
             {
@@ -207,8 +204,8 @@ namespace impinge
 
           for (unsigned int i = 0; i < x.size(); ++i)
             if (component[i] < Layout::displacement)
-              R[i] -= w * t[component[i] - Layout::velocity] *
-                      fev.shape_value(i, q);
+              R[i] -=
+                w * t[component[i] - Layout::velocity] * fev.shape_value(i, q);
         }
     }
 
@@ -216,20 +213,20 @@ namespace impinge
     make_context(const Parameters::All &prm, const double dt)
     {
       StepContext c;
-      c.coordinates  = prm.geometry.coordinate_system;
-      c.scheme       = prm.time_stepping.scheme;
-      c.quasi_static = prm.time_stepping.quasi_static;
-      c.theta        = c.quasi_static ? 1. :
-                       c.scheme == TimeScheme::energy_conserving ?
-                                      0.5 :
-                                      prm.time_stepping.theta;
-      c.dt           = dt;
-      c.rho          = prm.solid.density;
-      c.lambda       = prm.solid.lambda();
-      c.mu           = prm.solid.mu();
-      c.c_p          = prm.solid.p_wave_speed();
-      c.c_s          = prm.solid.s_wave_speed();
-      c.gravity      = prm.physics.gravity;
+      c.coordinates       = prm.geometry.coordinate_system;
+      c.scheme            = prm.time_stepping.scheme;
+      c.quasi_static      = prm.time_stepping.quasi_static;
+      c.theta             = c.quasi_static ? 1. :
+                            c.scheme == TimeScheme::energy_conserving ?
+                                             0.5 :
+                                             prm.time_stepping.theta;
+      c.dt                = dt;
+      c.rho               = prm.solid.density;
+      c.lambda            = prm.solid.lambda();
+      c.mu                = prm.solid.mu();
+      c.c_p               = prm.solid.p_wave_speed();
+      c.c_s               = prm.solid.s_wave_speed();
+      c.gravity           = prm.physics.gravity;
       c.trivial_row_scale = prm.solid.density / dt;
       return c;
     }
@@ -271,10 +268,11 @@ namespace impinge
   {
     const AffineConstraints<double> &cm =
       matrix_constraints ? *matrix_constraints : newton_constraints;
-    TimerOutput::Scope t(timer, with_matrix ? "assembly (Jacobian)" :
-                                              "assembly (residual)");
-    const StepContext ctx = make_context(prm, dt);
-    const auto       &bc  = prm.boundary_conditions;
+    TimerOutput::Scope t(timer,
+                         with_matrix ? "assembly (Jacobian)" :
+                                       "assembly (residual)");
+    const StepContext  ctx = make_context(prm, dt);
+    const auto        &bc  = prm.boundary_conditions;
 
     if (with_matrix)
       system_matrix = 0.;
@@ -294,7 +292,7 @@ namespace impinge
                              update_quadrature_points | update_JxW_values |
                              update_normal_vectors);
 
-    const unsigned int n = fe.n_dofs_per_cell();
+    const unsigned int        n = fe.n_dofs_per_cell();
     std::vector<unsigned int> component(n);
     for (unsigned int i = 0; i < n; ++i)
       component[i] = fe.system_to_component_index(i).first;
@@ -409,22 +407,23 @@ namespace impinge
                                       double      &external_power,
                                       double      &absorbed_power) const
   {
-    const StepContext ctx = make_context(prm, dt);
-    const auto       &bc  = prm.boundary_conditions;
-    const QGauss<dim>     quadrature(fe.degree + 1);
-    const QGauss<dim - 1> face_quadrature(fe.degree + 1);
-    FEValues<dim>     fev(mapping,
+    const StepContext                ctx = make_context(prm, dt);
+    const auto                      &bc  = prm.boundary_conditions;
+    const QGauss<dim>                quadrature(fe.degree + 1);
+    const QGauss<dim - 1>            face_quadrature(fe.degree + 1);
+    FEValues<dim>                    fev(mapping,
                       fe,
                       quadrature,
                       update_values | update_quadrature_points |
                         update_JxW_values);
-    FEFaceValues<dim> ffev(mapping,
+    FEFaceValues<dim>                ffev(mapping,
                            fe,
                            face_quadrature,
                            update_values | update_quadrature_points |
                              update_JxW_values | update_normal_vectors);
     const FEValuesExtractors::Vector velocity(Layout::velocity);
-    std::vector<Tensor<1, dim>> v_new(quadrature.size()), v_old(quadrature.size());
+    std::vector<Tensor<1, dim>>      v_new(quadrature.size()),
+      v_old(quadrature.size());
     std::vector<Tensor<1, dim>> body(quadrature.size());
     std::vector<Tensor<1, dim>> fv_new(face_quadrature.size()),
       fv_old(face_quadrature.size()), t(face_quadrature.size());
@@ -452,7 +451,7 @@ namespace impinge
           for (const auto f : cell->face_indices())
             if (cell->face(f)->at_boundary())
               {
-                const auto id = cell->face(f)->boundary_id();
+                const auto id        = cell->face(f)->boundary_id();
                 const bool absorbing = bc.absorbing.count(id) > 0;
                 if (!absorbing && !bc.traction.count(id))
                   continue;
@@ -470,13 +469,14 @@ namespace impinge
                   {
                     const Tensor<1, dim> v =
                       ctx.theta * fv_new[q] + (1. - ctx.theta) * fv_old[q];
-                    const double w = ffev.JxW(q) *
-                                     geometric_weight(ffev.quadrature_point(q),
-                                                      ctx.coordinates);
+                    const double w =
+                      ffev.JxW(q) * geometric_weight(ffev.quadrature_point(q),
+                                                     ctx.coordinates);
                     if (absorbing)
-                      abs -= SolidKernels::dashpot_traction(
-                               v, ffev.normal_vector(q), ctx.rho, ctx.c_p, ctx.c_s) *
-                             v * w;
+                      abs -=
+                        SolidKernels::dashpot_traction(
+                          v, ffev.normal_vector(q), ctx.rho, ctx.c_p, ctx.c_s) *
+                        v * w;
                     else
                       ext += t[q] * v * w;
                   }

@@ -8,7 +8,8 @@ namespace impinge
 {
   using namespace dealii;
 
-  ParsedVectorFunction::ParsedVectorFunction(const Parameters::VectorFunction &f)
+  ParsedVectorFunction::ParsedVectorFunction(
+    const Parameters::VectorFunction &f)
     : Function<dim>(dim)
     , parser(dim)
   {
@@ -16,7 +17,7 @@ namespace impinge
                                                {"Pi", numbers::PI}};
     for (const auto &s : Utilities::split_string_list(f.constants, ','))
       {
-        const auto kv = Utilities::split_string_list(s, '=');
+        const auto kv    = Utilities::split_string_list(s, '=');
         constants[kv[0]] = Utilities::string_to_double(kv[1]);
       }
     parser.initialize("x,y,t",

@@ -142,7 +142,10 @@ namespace impinge
 
     std::map<types::global_dof_index, Point<dim>> support;
     DoFTools::map_dofs_to_support_points(
-      mapping, dofs, support, fe.component_mask(FEValuesExtractors::Vector(displacement)));
+      mapping,
+      dofs,
+      support,
+      fe.component_mask(FEValuesExtractors::Vector(displacement)));
 
     // Component of each locally owned DoF of the displacement block. The
     // velocity block has the same numbering (same element, block-wise
@@ -161,15 +164,15 @@ namespace impinge
 
     constant_modes.assign(dim, std::vector<bool>(owned_u.n_elements(), false));
     const Epetra_Map map = owned_u.make_trilinos_map(mpi_communicator, false);
-    rigid_body_modes = std::make_unique<Epetra_MultiVector>(map, 3);
+    rigid_body_modes     = std::make_unique<Epetra_MultiVector>(map, 3);
     for (unsigned int k = 0; k < owned_u.n_elements(); ++k)
       {
-        const Point<dim> &x = support.at(owned_u.nth_index_in_set(k) + offset);
+        const Point<dim>  &x = support.at(owned_u.nth_index_in_set(k) + offset);
         const unsigned int c = component[k];
-        constant_modes[c][k]        = true;
-        (*rigid_body_modes)[0][k]   = (c == 0 ? 1. : 0.);
-        (*rigid_body_modes)[1][k]   = (c == 1 ? 1. : 0.);
-        (*rigid_body_modes)[2][k]   = (c == 0 ? -x[1] : x[0]);
+        constant_modes[c][k] = true;
+        (*rigid_body_modes)[0][k] = (c == 0 ? 1. : 0.);
+        (*rigid_body_modes)[1][k] = (c == 1 ? 1. : 0.);
+        (*rigid_body_modes)[2][k] = (c == 0 ? -x[1] : x[0]);
       }
   }
 
@@ -213,8 +216,11 @@ namespace impinge
                   vals.push_back(it->value());
                 }
               if (!cols.empty())
-                monolithic_matrix.set(row + offsets[bi], cols.size(),
-                                      cols.data(), vals.data(), false);
+                monolithic_matrix.set(row + offsets[bi],
+                                      cols.size(),
+                                      cols.data(),
+                                      vals.data(),
+                                      false);
             }
         }
     monolithic_matrix.compress(VectorOperation::insert);
@@ -224,7 +230,7 @@ namespace impinge
   Simulator::solve_linear_system(const double dt, BlockVector &update)
   {
     TimerOutput::Scope t(timer, "linear solve");
-    const auto &ls = prm.linear_solver;
+    const auto        &ls = prm.linear_solver;
 
     if (ls.method == "direct")
       {
@@ -269,9 +275,10 @@ namespace impinge
           }
         else
           {
-            SolverControl                             control(1, 0);
+            SolverControl                                  control(1, 0);
             TrilinosWrappers::SolverDirect::AdditionalData data(
-              false, ls.direct_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu");
+              false,
+              ls.direct_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu");
             TrilinosWrappers::SolverDirect solver(control, data);
             solver.solve(monolithic_matrix, x, b);
           }
@@ -287,23 +294,24 @@ namespace impinge
         return 0;
       }
 
-    const double theta = prm.time_stepping.quasi_static ? 1. :
-                         prm.time_stepping.scheme == TimeScheme::energy_conserving ?
-                                                          0.5 :
-                                                          prm.time_stepping.theta;
+    const double theta =
+      prm.time_stepping.quasi_static ? 1. :
+      prm.time_stepping.scheme == TimeScheme::energy_conserving ?
+                                       0.5 :
+                                       prm.time_stepping.theta;
     if (!preconditioner_is_current)
       {
         TimerOutput::Scope t2(timer, "preconditioner setup");
         if (!rigid_body_modes)
           setup_null_space();
         preconditioner.reset();
-        preconditioner = std::make_unique<BlockPreconditioner>(
-          system_matrix,
-          theta * dt,
-          prm.time_stepping.quasi_static,
-          ls,
-          *rigid_body_modes,
-          constant_modes);
+        preconditioner =
+          std::make_unique<BlockPreconditioner>(system_matrix,
+                                                theta * dt,
+                                                prm.time_stepping.quasi_static,
+                                                ls,
+                                                *rigid_body_modes,
+                                                constant_modes);
         preconditioner_is_current = true;
       }
 
@@ -335,8 +343,8 @@ namespace impinge
       }
     catch (SolverControl::NoConvergence &e)
       {
-        pcout << "  warning: the linear solver stopped after "
-              << e.last_step << " iterations at residual " << e.last_residual
+        pcout << "  warning: the linear solver stopped after " << e.last_step
+              << " iterations at residual " << e.last_residual
               << " (<Linear solver/Maximum iterations>)" << std::endl;
       }
     return control.last_step();

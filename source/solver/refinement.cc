@@ -18,7 +18,7 @@ namespace impinge
      * whether any cell was flagged on any rank. */
     template <typename Triangulation>
     void
-    flag_regions(Triangulation                                      &tria,
+    flag_regions(Triangulation                                   &tria,
                  const std::vector<Parameters::RefinementRegion> &regions)
     {
       for (const auto &cell : tria.active_cell_iterators())
@@ -26,11 +26,11 @@ namespace impinge
           for (const auto &r : regions)
             {
               // A cell belongs to a box if the two overlap.
-              const auto bb = cell->bounding_box();
+              const auto bb      = cell->bounding_box();
               bool       overlap = true;
               for (unsigned int d = 0; d < dim; ++d)
-                overlap = overlap && bb.get_boundary_points().first[d] <
-                                       r.upper[d] &&
+                overlap = overlap &&
+                          bb.get_boundary_points().first[d] < r.upper[d] &&
                           bb.get_boundary_points().second[d] > r.lower[d];
               if (!overlap)
                 continue;
@@ -69,10 +69,9 @@ namespace impinge
     TimerOutput::Scope t(timer, "refinement");
     const auto        &rp = prm.refinement;
 
-    Vector<float> indicator(triangulation.n_active_cells());
-    const FEValuesExtractors::Vector field(rp.kelly_field == "velocity" ?
-                                             Layout::velocity :
-                                             Layout::displacement);
+    Vector<float>                    indicator(triangulation.n_active_cells());
+    const FEValuesExtractors::Vector field(
+      rp.kelly_field == "velocity" ? Layout::velocity : Layout::displacement);
     KellyErrorEstimator<dim>::estimate(mapping,
                                        dofs,
                                        QGauss<dim - 1>(fe.degree + 1),

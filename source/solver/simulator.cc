@@ -34,8 +34,9 @@ namespace impinge
     , fe(FESystem<dim>(FE_Q<dim>(parameters.finite_elements.velocity_degree),
                        dim),
          1,
-         FESystem<dim>(
-           FE_Q<dim>(parameters.finite_elements.displacement_degree), dim),
+         FESystem<dim>(FE_Q<dim>(
+                         parameters.finite_elements.displacement_degree),
+                       dim),
          1,
          FE_Q<dim>(parameters.finite_elements.pressure_degree),
          1,
@@ -69,7 +70,8 @@ namespace impinge
         throw ExcInvalidInput(
           "The mesh holds fluid cells (material id 0), but this version of "
           "impinge solves the solid only: set <Geometry/Fluid region = "
-          "false> in '" + prm.input_file + "'.");
+          "false> in '" +
+          prm.input_file + "'.");
     triangulation.refine_global(prm.refinement.initial_global_refinements);
     refine_regions();
 
@@ -101,7 +103,8 @@ namespace impinge
     types::global_dof_index offset = 0;
     for (const auto n : dofs_per_block)
       {
-        owned_partitioning.push_back(locally_owned.get_view(offset, offset + n));
+        owned_partitioning.push_back(
+          locally_owned.get_view(offset, offset + n));
         relevant_partitioning.push_back(
           locally_relevant.get_view(offset, offset + n));
         offset += n;
@@ -145,7 +148,7 @@ namespace impinge
 
     const FEValuesExtractors::Vector velocity(Layout::velocity);
     const FEValuesExtractors::Vector displacement(Layout::displacement);
-    const ComponentMask kinematic =
+    const ComponentMask              kinematic =
       fe.component_mask(velocity) | fe.component_mask(displacement);
     const Functions::ZeroFunction<dim> zero(Layout::n_components);
 
@@ -189,7 +192,8 @@ namespace impinge
                     std::abs(tangent[0]) < 1e-10 * tangent.norm() ? 0 :
                     std::abs(tangent[1]) < 1e-10 * tangent.norm() ? 1 :
                                                                     2;
-                  if (d == 2 || (normal_direction >= 0 && d != normal_direction))
+                  if (d == 2 ||
+                      (normal_direction >= 0 && d != normal_direction))
                     misaligned = 1;
                   else
                     normal_direction = d;
@@ -201,9 +205,10 @@ namespace impinge
                                 "not aligned with x or y, or mixes both.");
         const int any_direction =
           Utilities::MPI::max(normal_direction, mpi_communicator);
-        const int min_direction = Utilities::MPI::min(
-          normal_direction < 0 ? any_direction : normal_direction,
-          mpi_communicator);
+        const int min_direction =
+          Utilities::MPI::min(normal_direction < 0 ? any_direction :
+                                                     normal_direction,
+                              mpi_communicator);
         if (any_direction != min_direction)
           throw ExcInvalidInput("Boundary id " + std::to_string(id) +
                                 " listed in <Boundary conditions/Roller> "
@@ -246,7 +251,7 @@ namespace impinge
   {
     current_dt                = dt;
     preconditioner_is_current = false;
-    const double t_new = current_time + dt;
+    const double t_new        = current_time + dt;
 
     // Initial guess: the old state; the first update brings the boundary
     // values of t_new (increment_constraints).
@@ -275,7 +280,7 @@ namespace impinge
 
     while (!converged && newton_iterations < np.max_iterations)
       {
-        const bool first = newton_iterations == 0;
+        const bool                       first = newton_iterations == 0;
         const AffineConstraints<double> &update_constraints =
           first ? increment_constraints : newton_constraints;
         assemble(true, dt, &update_constraints);
@@ -285,14 +290,14 @@ namespace impinge
         ++newton_iterations;
 
         // Backtracking line search on |R|.
-        owned_work = current;
-        double alpha = 1.;
+        owned_work            = current;
+        double alpha          = 1.;
         double trial_residual = 0.;
         for (unsigned int ls = 0;; ++ls)
           {
             trial = owned_work;
             trial.add(alpha, update);
-            current = trial;
+            current        = trial;
             trial_residual = assemble(false, dt);
             // The first update must be taken whole: it carries the
             // boundary values.
@@ -316,11 +321,10 @@ namespace impinge
         if (first)
           first_update_norm = update_norm;
         converged =
-          residual <= std::max(np.absolute_residual_tolerance,
-                               np.relative_residual_tolerance *
-                                 initial_residual) ||
-          (!first &&
-           update_norm <= np.update_tolerance * first_update_norm);
+          residual <=
+            std::max(np.absolute_residual_tolerance,
+                     np.relative_residual_tolerance * initial_residual) ||
+          (!first && update_norm <= np.update_tolerance * first_update_norm);
         if (!std::isfinite(residual))
           break;
       }
@@ -361,7 +365,7 @@ namespace impinge
     if (prm.output.step_interval > 0 || prm.output.time_interval > 0.)
       write_vtu();
 
-    double dt = ts.time_step;
+    double       dt                   = ts.time_step;
     unsigned int successful_since_cut = 0;
     while (current_time < ts.end_time * (1. - 1e-12) &&
            step_number < ts.max_steps)
@@ -373,12 +377,12 @@ namespace impinge
             AssertThrow(dt_step > ts.time_step / 64.,
                         ExcMessage(
                           "Newton did not converge at step " +
-                          std::to_string(step_number + 1) + " (t = " +
-                          std::to_string(current_time) +
+                          std::to_string(step_number + 1) +
+                          " (t = " + std::to_string(current_time) +
                           " s) even with dt cut to 1/64 of <Time "
                           "stepping/Time step>. The earlier results in <" +
                           prm.output.directory + "> are complete."));
-            dt = 0.5 * dt_step;
+            dt                   = 0.5 * dt_step;
             successful_since_cut = 0;
             pcout << "  Newton failed; retrying the step with dt = " << dt
                   << " s" << std::endl;
@@ -387,7 +391,7 @@ namespace impinge
         ++step_number;
         if (dt < ts.time_step && ++successful_since_cut >= 5)
           {
-            dt = std::min(2. * dt, ts.time_step);
+            dt                   = std::min(2. * dt, ts.time_step);
             successful_since_cut = 0;
           }
 
@@ -425,10 +429,9 @@ namespace impinge
             step_number % prm.refinement.interval == 0)
           adapt_mesh();
 
-        const double wall =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                        wall_start)
-            .count();
+        const double wall = std::chrono::duration<double>(
+                              std::chrono::steady_clock::now() - wall_start)
+                              .count();
         print_progress(wall);
       }
 

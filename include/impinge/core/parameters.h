@@ -34,10 +34,12 @@ namespace impinge
       bool             with_fluid        = true;
       bool             with_solid        = true;
       double           coarse_cell_size  = 5.0e-4; ///< edge of coarse cells [m]
-      std::string      mesh_file;                   ///< gmsh .msh, or empty
+      std::string      mesh_file;                  ///< gmsh .msh, or empty
 
-      static void declare_parameters(dealii::ParameterHandler &prm);
-      void        parse_parameters(dealii::ParameterHandler &prm);
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
     };
 
     /** Subsection "Finite elements": polynomial degrees of the four fields. */
@@ -48,50 +50,62 @@ namespace impinge
       unsigned int pressure_degree     = 1;
       unsigned int phase_field_degree  = 1;
 
-      static void declare_parameters(dealii::ParameterHandler &prm);
-      void        parse_parameters(dealii::ParameterHandler &prm);
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
     };
 
     /** Subsection "Solid": St. Venant-Kirchhoff material data. */
     struct Solid
     {
-      double density         = 4430.;    ///< rho_s [kg/m^3]
-      double youngs_modulus  = 113.8e9;  ///< E [Pa]
-      double poisson_ratio   = 0.342;    ///< nu [-]
+      double density        = 4430.;   ///< rho_s [kg/m^3]
+      double youngs_modulus = 113.8e9; ///< E [Pa]
+      double poisson_ratio  = 0.342;   ///< nu [-]
 
-      double lambda() const;
-      double mu() const;
-      double p_wave_speed() const; ///< c_P = sqrt((lambda + 2 mu)/rho) [m/s]
-      double s_wave_speed() const; ///< c_S = sqrt(mu/rho) [m/s]
+      double
+      lambda() const;
+      double
+      mu() const;
+      double
+      p_wave_speed() const; ///< c_P = sqrt((lambda + 2 mu)/rho) [m/s]
+      double
+      s_wave_speed() const; ///< c_S = sqrt(mu/rho) [m/s]
 
-      static void declare_parameters(dealii::ParameterHandler &prm);
-      void        parse_parameters(dealii::ParameterHandler &prm);
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
     };
 
     /** Subsection "Physics": body force and reference scales. */
     struct Physics
     {
-      dealii::Tensor<1, dim> gravity;              ///< [m/s^2]
-      double reference_length   = 250e-6;          ///< R [m], for r*, t*
-      double reference_velocity = 100.;            ///< V0 [m/s], for t*, V*
-      double reference_pressure = 143e6;           ///< p_wh [Pa], for p*
+      dealii::Tensor<1, dim> gravity;                   ///< [m/s^2]
+      double                 reference_length = 250e-6; ///< R [m], for r*, t*
+      double reference_velocity               = 100.;  ///< V0 [m/s], for t*, V*
+      double reference_pressure               = 143e6; ///< p_wh [Pa], for p*
 
-      static void declare_parameters(dealii::ParameterHandler &prm);
-      void        parse_parameters(dealii::ParameterHandler &prm);
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
     };
 
     /** Subsection "Time stepping". */
     struct TimeStepping
     {
-      TimeScheme   scheme        = TimeScheme::energy_conserving;
-      double       theta         = 0.5;   ///< [-], theta scheme only
-      double       time_step     = 1e-9;  ///< dt [s]
-      double       end_time      = 1e-7;  ///< [s]
-      unsigned int max_steps     = 1000000;
-      bool         quasi_static  = false; ///< drop the inertia term
+      TimeScheme   scheme       = TimeScheme::energy_conserving;
+      double       theta        = 0.5;  ///< [-], theta scheme only
+      double       time_step    = 1e-9; ///< dt [s]
+      double       end_time     = 1e-7; ///< [s]
+      unsigned int max_steps    = 1000000;
+      bool         quasi_static = false; ///< drop the inertia term
 
-      static void declare_parameters(dealii::ParameterHandler &prm);
-      void        parse_parameters(dealii::ParameterHandler &prm);
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
     };
 
     /** Subsection "Newton". */
@@ -105,23 +119,27 @@ namespace impinge
       unsigned int max_line_search_steps       = 6;
       bool         verbose                     = false;
 
-      static void declare_parameters(dealii::ParameterHandler &prm);
-      void        parse_parameters(dealii::ParameterHandler &prm);
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
     };
 
     /** Subsection "Linear solver". */
     struct LinearSolver
     {
-      std::string  method             = "fgmres"; ///< fgmres|gmres|bicgstab|direct
-      std::string  direct_solver      = "klu";    ///< klu|mumps|umfpack
-      double       relative_tolerance = 1e-8;
-      unsigned int max_iterations     = 1000;
-      unsigned int gmres_restart      = 100;
-      double       amg_threshold      = 0.02;
+      std::string  method        = "fgmres"; ///< fgmres|gmres|bicgstab|direct
+      std::string  direct_solver = "klu";    ///< klu|mumps|umfpack
+      double       relative_tolerance  = 1e-8;
+      unsigned int max_iterations      = 1000;
+      unsigned int gmres_restart       = 100;
+      double       amg_threshold       = 0.02;
       unsigned int amg_smoother_sweeps = 4;
 
-      static void declare_parameters(dealii::ParameterHandler &prm);
-      void        parse_parameters(dealii::ParameterHandler &prm);
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
     };
 
     /** A box of the (x,y) plane, refined to at least the given level. */
@@ -134,17 +152,19 @@ namespace impinge
     /** Subsection "Mesh refinement". */
     struct Refinement
     {
-      unsigned int initial_global_refinements = 2;
-      unsigned int min_level                  = 0;
-      unsigned int max_level                  = 6;
-      double       refine_fraction            = 0.3;
-      double       coarsen_fraction           = 0.05;
-      unsigned int interval                   = 0; ///< steps; 0: never
-      std::string  kelly_field                = "displacement";
+      unsigned int                  initial_global_refinements = 2;
+      unsigned int                  min_level                  = 0;
+      unsigned int                  max_level                  = 6;
+      double                        refine_fraction            = 0.3;
+      double                        coarsen_fraction           = 0.05;
+      unsigned int                  interval    = 0; ///< steps; 0: never
+      std::string                   kelly_field = "displacement";
       std::vector<RefinementRegion> regions;
 
-      static void declare_parameters(dealii::ParameterHandler &prm);
-      void        parse_parameters(dealii::ParameterHandler &prm);
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
     };
 
     /** A vector-valued function of (x, y, t) read from the .prm. */
@@ -153,9 +173,11 @@ namespace impinge
       std::string expression; ///< dim expressions separated by ';'
       std::string constants;  ///< name=value, comma separated
 
-      static void declare_parameters(dealii::ParameterHandler &prm,
-                                     const std::string &default_expression);
-      void        parse_parameters(dealii::ParameterHandler &prm);
+      static void
+      declare_parameters(dealii::ParameterHandler &prm,
+                         const std::string        &default_expression);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
     };
 
     /** Subsection "Boundary conditions": boundary ids sorted by kind. */
@@ -170,8 +192,10 @@ namespace impinge
       VectorFunction                       displacement_function; ///< [m]
       VectorFunction                       velocity_function;     ///< [m/s]
 
-      static void declare_parameters(dealii::ParameterHandler &prm);
-      void        parse_parameters(dealii::ParameterHandler &prm);
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
     };
 
     /** Subsection "Initial conditions". */
@@ -180,21 +204,25 @@ namespace impinge
       VectorFunction displacement; ///< [m]
       VectorFunction velocity;     ///< [m/s]
 
-      static void declare_parameters(dealii::ParameterHandler &prm);
-      void        parse_parameters(dealii::ParameterHandler &prm);
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
     };
 
     /** Subsection "Output". */
     struct Output
     {
-      std::string  directory      = "output";
-      unsigned int step_interval  = 0;  ///< write VTU every N steps; 0: off
-      double       time_interval  = 0.; ///< write VTU every T [s]; 0: off
-      std::string  summary_file;        ///< physics summary, or empty
-      bool         progress       = true;
+      std::string  directory     = "output";
+      unsigned int step_interval = 0;  ///< write VTU every N steps; 0: off
+      double       time_interval = 0.; ///< write VTU every T [s]; 0: off
+      std::string  summary_file;       ///< physics summary, or empty
+      bool         progress = true;
 
-      static void declare_parameters(dealii::ParameterHandler &prm);
-      void        parse_parameters(dealii::ParameterHandler &prm);
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
     };
 
     /** Everything, with the name of the file it came from. */
@@ -213,19 +241,23 @@ namespace impinge
       InitialConditions  initial_conditions;
       Output             output;
 
-      static void declare_parameters(dealii::ParameterHandler &prm);
-      void        parse_parameters(dealii::ParameterHandler &prm);
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
 
       /** Declare, read @p file and parse it. Throws ExcInvalidInput with a
        * message naming the file and the entry on any error. */
-      void read(const std::string &file, dealii::ParameterHandler &prm);
+      void
+      read(const std::string &file, dealii::ParameterHandler &prm);
       /** Same from a string (used by the tests). */
-      void read_from_string(const std::string &text,
-                            dealii::ParameterHandler &prm);
+      void
+      read_from_string(const std::string &text, dealii::ParameterHandler &prm);
 
     private:
       /** Checks that involve more than one entry. */
-      void check_consistency() const;
+      void
+      check_consistency() const;
     };
   } // namespace Parameters
 } // namespace impinge

@@ -19,14 +19,17 @@ namespace impinge
   public:
     StressPostprocessor(const Parameters::All &parameters);
 
-    void evaluate_vector_field(
+    void
+    evaluate_vector_field(
       const dealii::DataPostprocessorInputs::Vector<dim> &inputs,
       std::vector<dealii::Vector<double>> &computed) const override;
-    std::vector<std::string> get_names() const override;
+    std::vector<std::string>
+    get_names() const override;
     std::vector<
       dealii::DataComponentInterpretation::DataComponentInterpretation>
     get_data_component_interpretation() const override;
-    dealii::UpdateFlags get_needed_update_flags() const override;
+    dealii::UpdateFlags
+    get_needed_update_flags() const override;
 
   private:
     const Parameters::All &prm;

@@ -8,9 +8,9 @@
 
 #include <impinge/core/parameters.h>
 
-#include <Epetra_MultiVector.h>
-
 #include <memory>
+
+#include <Epetra_MultiVector.h>
 
 namespace impinge
 {
@@ -49,19 +49,21 @@ namespace impinge
      * @param velocity_components  for each locally owned row of the velocity
      *        (and displacement) block, the vector component it belongs to.
      */
-    BlockPreconditioner(const BlockMatrix                     &J,
-                        double                                 theta_dt,
-                        bool                                   quasi_static,
-                        const Parameters::LinearSolver        &parameters,
-                        const Epetra_MultiVector              &rigid_body_modes,
-                        const std::vector<std::vector<bool>>  &constant_modes);
+    BlockPreconditioner(const BlockMatrix                    &J,
+                        double                                theta_dt,
+                        bool                                  quasi_static,
+                        const Parameters::LinearSolver       &parameters,
+                        const Epetra_MultiVector             &rigid_body_modes,
+                        const std::vector<std::vector<bool>> &constant_modes);
 
-    void vmult(BlockVector &dst, const BlockVector &src) const;
+    void
+    vmult(BlockVector &dst, const BlockVector &src) const;
 
   private:
-    void build_amg(dealii::TrilinosWrappers::PreconditionAMG &amg,
-                   const dealii::TrilinosWrappers::SparseMatrix &A,
-                   bool with_rigid_body_modes) const;
+    void
+    build_amg(dealii::TrilinosWrappers::PreconditionAMG    &amg,
+              const dealii::TrilinosWrappers::SparseMatrix &A,
+              bool with_rigid_body_modes) const;
 
     const BlockMatrix                    &J;
     const bool                            quasi_static;
@@ -70,11 +72,11 @@ namespace impinge
     const std::vector<std::vector<bool>> &constant_modes;
 
     /** S (dynamic) or the positive mass -A_uv (quasi-static). */
-    dealii::TrilinosWrappers::SparseMatrix     auxiliary;
+    dealii::TrilinosWrappers::SparseMatrix auxiliary;
     /** K = A_vu with the constrained diagonal (quasi-static only). */
-    dealii::TrilinosWrappers::SparseMatrix     stiffness;
-    dealii::TrilinosWrappers::PreconditionAMG  amg_first, amg_second;
-    dealii::TrilinosWrappers::PreconditionJacobi jacobi_p, jacobi_phi;
+    dealii::TrilinosWrappers::SparseMatrix        stiffness;
+    dealii::TrilinosWrappers::PreconditionAMG     amg_first, amg_second;
+    dealii::TrilinosWrappers::PreconditionJacobi  jacobi_p, jacobi_phi;
     mutable dealii::TrilinosWrappers::MPI::Vector tmp;
   };
 } // namespace impinge

@@ -16,11 +16,14 @@ namespace impinge
   public:
     explicit ParsedVectorFunction(const Parameters::VectorFunction &f);
 
-    double value(const dealii::Point<dim> &p,
-                 const unsigned int        component) const override;
-    void   vector_value(const dealii::Point<dim> &p,
-                        dealii::Vector<double>   &values) const override;
-    void   set_time(const double t) override;
+    double
+    value(const dealii::Point<dim> &p,
+          const unsigned int        component) const override;
+    void
+    vector_value(const dealii::Point<dim> &p,
+                 dealii::Vector<double>   &values) const override;
+    void
+    set_time(const double t) override;
 
   private:
     dealii::FunctionParser<dim> parser;
@@ -37,11 +40,14 @@ namespace impinge
     FieldFunction(const Parameters::VectorFunction &displacement,
                   const Parameters::VectorFunction &velocity);
 
-    double value(const dealii::Point<dim> &p,
-                 const unsigned int        component) const override;
-    void   vector_value(const dealii::Point<dim> &p,
-                        dealii::Vector<double>   &values) const override;
-    void   set_time(const double t) override;
+    double
+    value(const dealii::Point<dim> &p,
+          const unsigned int        component) const override;
+    void
+    vector_value(const dealii::Point<dim> &p,
+                 dealii::Vector<double>   &values) const override;
+    void
+    set_time(const double t) override;
 
   private:
     ParsedVectorFunction displacement, velocity;
@@ -57,8 +63,9 @@ namespace impinge
                            double                            t_old,
                            double                            t_new);
 
-    double value(const dealii::Point<dim> &p,
-                 const unsigned int        component) const override;
+    double
+    value(const dealii::Point<dim> &p,
+          const unsigned int        component) const override;
 
   private:
     FieldFunction at_old, at_new;

@@ -16,11 +16,10 @@
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_block_sparse_matrix.h>
 #include <deal.II/lac/trilinos_parallel_block_vector.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
 
 #include <impinge/core/parameters.h>
 #include <impinge/postprocess/statistics.h>
-
-#include <deal.II/lac/trilinos_sparse_matrix.h>
 
 #include <chrono>
 #include <fstream>
@@ -52,27 +51,51 @@ namespace impinge
     ~Simulator();
 
     /** Mesh, DoFs, initial conditions; creates the output folder. */
-    void setup();
+    void
+    setup();
 
     /** Run the time loop to the end time (calls setup() if needed). */
-    void run();
+    void
+    run();
 
     /**
      * A body force per unit reference volume [N/m^3] (dim components, may
      * depend on time), added to rho_s g. Used by manufactured solutions.
      */
-    void set_body_force(std::shared_ptr<dealii::Function<dim>> force);
+    void
+    set_body_force(std::shared_ptr<dealii::Function<dim>> force);
 
     /** Solve one time step of size dt; returns false if Newton failed. */
-    bool do_time_step(double dt);
+    bool
+    do_time_step(double dt);
 
     /** @name Access for tests and postprocessing. */
     /** @{ */
-    const dealii::DoFHandler<dim> &dof_handler() const { return dofs; }
-    const BlockVector &solution() const { return current; }
-    double time() const { return current_time; }
-    const RunStatistics &statistics() const { return stats; }
-    const Parameters::All &parameters() const { return prm; }
+    const dealii::DoFHandler<dim> &
+    dof_handler() const
+    {
+      return dofs;
+    }
+    const BlockVector &
+    solution() const
+    {
+      return current;
+    }
+    double
+    time() const
+    {
+      return current_time;
+    }
+    const RunStatistics &
+    statistics() const
+    {
+      return stats;
+    }
+    const Parameters::All &
+    parameters() const
+    {
+      return prm;
+    }
     /** @} */
 
     /**
@@ -80,54 +103,72 @@ namespace impinge
      * energy [J] (per unit depth in planar), volume-averaged Cauchy stress
      * [Pa], maxima of von Mises stress [Pa] and |u| [m].
      */
-    StepQuantities compute_step_quantities() const;
+    StepQuantities
+    compute_step_quantities() const;
 
   private:
     // --- setup (simulator.cc)
-    void setup_dofs();
+    void
+    setup_dofs();
     /** Constraints for the step t_old -> t_new (both equal outside a
      * step). */
-    void make_constraints(double t_new, double t_old);
-    void apply_initial_conditions();
+    void
+    make_constraints(double t_new, double t_old);
+    void
+    apply_initial_conditions();
 
     // --- assembly (assembly.cc)
     /** Assemble -R(x) into system_rhs and, if requested, J = dR/dx into
      * system_matrix, for the step t_old -> t_old + dt. Returns |R|. */
-    double assemble(bool with_matrix, double dt,
-                    const dealii::AffineConstraints<double> *matrix_constraints =
-                      nullptr);
+    double
+    assemble(
+      bool                                     with_matrix,
+      double                                   dt,
+      const dealii::AffineConstraints<double> *matrix_constraints = nullptr);
     /** Boundary power terms of the step (external work, absorbed power). */
-    void   integrate_boundary_power(double dt, double &external_power,
-                                    double &absorbed_power) const;
+    void
+    integrate_boundary_power(double  dt,
+                             double &external_power,
+                             double &absorbed_power) const;
 
     // --- linear solver (linear_solver.cc)
     /** Solve J dx = -R; returns the Krylov iterations (0 for direct). */
-    unsigned int solve_linear_system(double dt, BlockVector &update);
+    unsigned int
+    solve_linear_system(double dt, BlockVector &update);
     /** Near-null-space vectors of the displacement block for ML. */
-    void         setup_null_space();
+    void
+    setup_null_space();
     /** Copy of the block Jacobian into one matrix for the direct solvers. */
-    void         copy_to_monolithic();
+    void
+    copy_to_monolithic();
 
     // --- refinement (refinement.cc)
-    void refine_regions();
-    void adapt_mesh();
+    void
+    refine_regions();
+    void
+    adapt_mesh();
 
     // --- output (postprocess/output.cc)
-    void open_output();
-    void write_time_series_row();
-    void write_vtu();
-    void write_summary() const;
-    void print_progress(double wall_seconds_this_step) const;
+    void
+    open_output();
+    void
+    write_time_series_row();
+    void
+    write_vtu();
+    void
+    write_summary() const;
+    void
+    print_progress(double wall_seconds_this_step) const;
 
-    const Parameters::All &prm;
-    MPI_Comm               mpi_communicator;
-    dealii::ConditionalOStream pcout;
+    const Parameters::All      &prm;
+    MPI_Comm                    mpi_communicator;
+    dealii::ConditionalOStream  pcout;
     mutable dealii::TimerOutput timer;
 
     dealii::parallel::distributed::Triangulation<dim> triangulation;
-    dealii::MappingQ<dim>                            mapping;
-    dealii::FESystem<dim>                            fe;
-    dealii::DoFHandler<dim>                          dofs;
+    dealii::MappingQ<dim>                             mapping;
+    dealii::FESystem<dim>                             fe;
+    dealii::DoFHandler<dim>                           dofs;
 
     std::vector<dealii::IndexSet> owned_partitioning;
     std::vector<dealii::IndexSet> relevant_partitioning;
@@ -145,37 +186,37 @@ namespace impinge
 
     BlockMatrix system_matrix;
     BlockVector system_rhs;
-    BlockVector current;     ///< ghosted x_{n+1} (Newton iterate)
-    BlockVector old;         ///< ghosted x_n
-    BlockVector owned_work;  ///< owned scratch vector
+    BlockVector current;    ///< ghosted x_{n+1} (Newton iterate)
+    BlockVector old;        ///< ghosted x_n
+    BlockVector owned_work; ///< owned scratch vector
 
     // Linear solver data.
-    std::unique_ptr<BlockPreconditioner>    preconditioner;
-    bool                                    preconditioner_is_current = false;
-    std::unique_ptr<Epetra_MultiVector>     rigid_body_modes;
-    std::vector<std::vector<bool>>          constant_modes;
-    dealii::TrilinosWrappers::SparseMatrix  monolithic_matrix;
+    std::unique_ptr<BlockPreconditioner>   preconditioner;
+    bool                                   preconditioner_is_current = false;
+    std::unique_ptr<Epetra_MultiVector>    rigid_body_modes;
+    std::vector<std::vector<bool>>         constant_modes;
+    dealii::TrilinosWrappers::SparseMatrix monolithic_matrix;
 
     std::shared_ptr<dealii::Function<dim>> body_force;
     std::unique_ptr<dealii::Function<dim>> traction;
     std::unique_ptr<dealii::Function<dim>> dirichlet; ///< (v, u, p, phi)
 
-    double       current_time = 0.;
-    double       current_dt   = 0.;
-    unsigned int step_number  = 0;
-    unsigned int output_count = 0;
+    double       current_time     = 0.;
+    double       current_dt       = 0.;
+    unsigned int step_number      = 0;
+    unsigned int output_count     = 0;
     double       next_output_time = 0.;
-    bool         is_set_up    = false;
+    bool         is_set_up        = false;
 
-    RunStatistics stats;
+    RunStatistics                               stats;
     std::vector<std::pair<double, std::string>> pvd_records;
-    std::unique_ptr<std::ofstream> time_series;
+    std::unique_ptr<std::ofstream>              time_series;
 
     // Per-step counters.
-    unsigned int newton_iterations = 0;
+    unsigned int newton_iterations  = 0;
     double       reference_residual = 0.; ///< largest initial |R| so far
     std::chrono::steady_clock::time_point run_start;
-    unsigned int linear_iterations = 0;
+    unsigned int                          linear_iterations = 0;
   };
 } // namespace impinge
 
