@@ -7,6 +7,22 @@ set(TEST_LIBRARIES impinge_lib)
 set(TEST_TARGET impinge)
 deal_ii_pickup_tests()
 
+# The variants of a .cc test (NAME.output, NAME.mpirun=N.output) share one
+# executable; the harness builds it from within each test, so two variants
+# started together by ctest -j would link it twice at once. Let the MPI
+# variants wait for the serial one.
+file(GLOB _mpi_outputs ${CMAKE_CURRENT_SOURCE_DIR}/*.mpirun=*.output)
+foreach(_file ${_mpi_outputs})
+  get_filename_component(_output ${_file} NAME)
+  string(REGEX REPLACE "\\.mpirun=([0-9]+)\\.output$" "" _name ${_output})
+  string(REGEX REPLACE "^.*\\.mpirun=([0-9]+)\\.output$" "\\1" _ranks ${_output})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_name}.cc AND
+     EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_name}.output)
+    set_tests_properties(tests/${_name}.mpirun=${_ranks}.release PROPERTIES
+      DEPENDS tests/${_name}.release)
+  endif()
+endforeach()
+
 # Malformed input: each file in bad_input/ must make impinge stop with exit
 # code 1, a message naming the entry and the file, and no output folder.
 file(GLOB _bad_inputs ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/*.prm)

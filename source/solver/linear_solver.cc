@@ -188,7 +188,7 @@ namespace impinge
         DoFTools::make_sparsity_pattern(dofs,
                                         sp,
                                         newton_constraints,
-                                        false,
+                                        true,
                                         Utilities::MPI::this_mpi_process(
                                           mpi_communicator));
         sp.compress();

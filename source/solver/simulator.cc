@@ -112,6 +112,8 @@ namespace impinge
 
     make_constraints(current_time, current_time);
 
+    // Constrained rows keep their entries: the quasi-static preconditioner
+    // writes their diagonal into the off-diagonal blocks.
     TrilinosWrappers::BlockSparsityPattern sp(owned_partitioning,
                                               owned_partitioning,
                                               relevant_partitioning,
@@ -119,7 +121,7 @@ namespace impinge
     DoFTools::make_sparsity_pattern(dofs,
                                     sp,
                                     newton_constraints,
-                                    false,
+                                    true,
                                     Utilities::MPI::this_mpi_process(
                                       mpi_communicator));
     sp.compress();
