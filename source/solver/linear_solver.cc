@@ -179,26 +179,34 @@ namespace impinge
   void
   Simulator::copy_to_monolithic()
   {
+    std::vector<types::global_dof_index> offsets(Layout::n_blocks + 1, 0);
+    for (unsigned int b = 0; b < Layout::n_blocks; ++b)
+      offsets[b + 1] = offsets[b] + owned_partitioning[b].size();
+
+    // The pattern is that of the block matrix, row by row: every rank
+    // describes its own rows, so the two can never disagree.
     if (monolithic_matrix.m() != dofs.n_dofs())
       {
-        TrilinosWrappers::SparsityPattern sp(locally_owned,
-                                             locally_owned,
-                                             locally_relevant,
-                                             mpi_communicator);
-        DoFTools::make_sparsity_pattern(dofs,
-                                        sp,
-                                        newton_constraints,
-                                        true,
-                                        Utilities::MPI::this_mpi_process(
-                                          mpi_communicator));
+        TrilinosWrappers::SparsityPattern sp(locally_owned, mpi_communicator);
+        std::vector<types::global_dof_index> row_columns;
+        for (unsigned int bi = 0; bi < Layout::n_blocks; ++bi)
+          for (const auto row : owned_partitioning[bi])
+            {
+              row_columns.clear();
+              for (unsigned int bj = 0; bj < Layout::n_blocks; ++bj)
+                {
+                  const auto &B = system_matrix.block(bi, bj);
+                  for (auto it = B.begin(row); it != B.end(row); ++it)
+                    row_columns.push_back(it->column() + offsets[bj]);
+                }
+              sp.add_entries(row + offsets[bi],
+                             row_columns.begin(),
+                             row_columns.end());
+            }
         sp.compress();
         monolithic_matrix.reinit(sp);
       }
     monolithic_matrix = 0.;
-
-    std::vector<types::global_dof_index> offsets(Layout::n_blocks + 1, 0);
-    for (unsigned int b = 0; b < Layout::n_blocks; ++b)
-      offsets[b + 1] = offsets[b] + owned_partitioning[b].size();
 
     std::vector<types::global_dof_index> cols;
     std::vector<double>                  vals;
