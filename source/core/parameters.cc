@@ -409,7 +409,7 @@ namespace impinge
                         "preconditioner (doc/solver.md), or a direct solve of "
                         "the whole Newton system.");
       prm.declare_entry("Direct solver",
-                        "klu",
+                        "mumps",
                         Patterns::Selection("klu|mumps|umfpack"),
                         "Direct solver: Amesos KLU, Amesos MUMPS, or UMFPACK "
                         "(one MPI rank only). Also used for the small "

@@ -176,12 +176,38 @@ namespace impinge
       }
   }
 
+  types::global_dof_index
+  Simulator::direct_solver_row(const unsigned int            block,
+                               const types::global_dof_index row) const
+  {
+    // The momentum rows (tested with v) carry the stiffness on the u
+    // columns, the kinematic rows (tested with u) the mass on the v columns:
+    // swapping the two block rows puts the large entries on the diagonal, so
+    // the pivoting of the direct solvers keeps their fill-reducing ordering.
+    // The v and u blocks have the same size and owners, so the swap stays on
+    // each rank.
+    const types::global_dof_index n_v =
+      owned_partitioning[Layout::velocity_block].size();
+    if (block == Layout::velocity_block)
+      return row + n_v;
+    if (block == Layout::displacement_block)
+      return row;
+    types::global_dof_index offset = 0;
+    for (unsigned int b = 0; b < block; ++b)
+      offset += owned_partitioning[b].size();
+    return offset + row;
+  }
+
   void
   Simulator::copy_to_monolithic()
   {
     std::vector<types::global_dof_index> offsets(Layout::n_blocks + 1, 0);
     for (unsigned int b = 0; b < Layout::n_blocks; ++b)
       offsets[b + 1] = offsets[b] + owned_partitioning[b].size();
+    const auto row_of = [&](const unsigned int            block,
+                            const types::global_dof_index row) {
+      return direct_solver_row(block, row);
+    };
 
     // The pattern is that of the block matrix, row by row: every rank
     // describes its own rows, so the two can never disagree.
@@ -199,7 +225,7 @@ namespace impinge
                   for (auto it = B.begin(row); it != B.end(row); ++it)
                     row_columns.push_back(it->column() + offsets[bj]);
                 }
-              sp.add_entries(row + offsets[bi],
+              sp.add_entries(row_of(bi, row),
                              row_columns.begin(),
                              row_columns.end());
             }
@@ -224,7 +250,7 @@ namespace impinge
                   vals.push_back(it->value());
                 }
               if (!cols.empty())
-                monolithic_matrix.set(row + offsets[bi],
+                monolithic_matrix.set(row_of(bi, row),
                                       cols.size(),
                                       cols.data(),
                                       vals.data(),
@@ -245,13 +271,9 @@ namespace impinge
         copy_to_monolithic();
         TrilinosWrappers::MPI::Vector b(locally_owned, mpi_communicator),
           x(locally_owned, mpi_communicator);
-        types::global_dof_index offset = 0;
         for (unsigned int blk = 0; blk < Layout::n_blocks; ++blk)
-          {
-            for (const auto i : owned_partitioning[blk])
-              b[i + offset] = system_rhs.block(blk)[i];
-            offset += owned_partitioning[blk].size();
-          }
+          for (const auto i : owned_partitioning[blk])
+            b[direct_solver_row(blk, i)] = system_rhs.block(blk)[i];
         b.compress(VectorOperation::insert);
 
         if (ls.direct_solver == "umfpack")
@@ -291,7 +313,7 @@ namespace impinge
             solver.solve(monolithic_matrix, x, b);
           }
 
-        offset = 0;
+        types::global_dof_index offset = 0;
         for (unsigned int blk = 0; blk < Layout::n_blocks; ++blk)
           {
             for (const auto i : owned_partitioning[blk])

@@ -129,7 +129,7 @@ namespace impinge
     struct LinearSolver
     {
       std::string  method        = "fgmres"; ///< fgmres|gmres|bicgstab|direct
-      std::string  direct_solver = "klu";    ///< klu|mumps|umfpack
+      std::string  direct_solver = "mumps";  ///< mumps|klu|umfpack
       double       relative_tolerance  = 1e-8;
       unsigned int max_iterations      = 1000;
       unsigned int gmres_restart       = 100;

@@ -141,6 +141,11 @@ namespace impinge
     /** Copy of the block Jacobian into one matrix for the direct solvers. */
     void
     copy_to_monolithic();
+    /** Row of the monolithic copy that holds row @p row of block @p block
+     * (the v and u block rows are swapped; the columns are not). */
+    dealii::types::global_dof_index
+    direct_solver_row(unsigned int                    block,
+                      dealii::types::global_dof_index row) const;
 
     // --- refinement (refinement.cc)
     void
