@@ -209,6 +209,26 @@ namespace impinge
         }
     }
 
+    /** The boundary faces of a cell that carry a traction or a dashpot, as
+     * (face index, absorbing). */
+    template <typename CellIterator>
+    std::vector<std::pair<unsigned int, bool>>
+    loaded_faces(const CellIterator                   &cell,
+                 const Parameters::BoundaryConditions &bc)
+    {
+      std::vector<std::pair<unsigned int, bool>> faces;
+      for (const auto f : cell->face_indices())
+        if (cell->face(f)->at_boundary())
+          {
+            const auto id = cell->face(f)->boundary_id();
+            if (bc.absorbing.count(id))
+              faces.emplace_back(f, true);
+            else if (bc.traction.count(id))
+              faces.emplace_back(f, false);
+          }
+      return faces;
+    }
+
     StepContext
     make_context(const Parameters::All &prm, const double dt)
     {
@@ -324,16 +344,7 @@ namespace impinge
                         body);
 
         // Boundary faces of this cell that carry a Neumann-type condition.
-        std::vector<std::pair<unsigned int, bool>> faces; // (face, absorbing)
-        for (const auto f : cell->face_indices())
-          if (cell->face(f)->at_boundary())
-            {
-              const auto id = cell->face(f)->boundary_id();
-              if (bc.absorbing.count(id))
-                faces.emplace_back(f, true);
-              else if (bc.traction.count(id))
-                faces.emplace_back(f, false);
-            }
+        const auto faces = loaded_faces(cell, bc);
 
         // The residual of the cell and its boundary faces, for any number
         // type: double for residual-only passes, AD numbers for the Jacobian.
@@ -448,39 +459,36 @@ namespace impinge
               ext += (ctx.rho * ctx.gravity + body[q]) * v * fev.JxW(q) *
                      geometric_weight(fev.quadrature_point(q), ctx.coordinates);
             }
-          for (const auto f : cell->face_indices())
-            if (cell->face(f)->at_boundary())
-              {
-                const auto id        = cell->face(f)->boundary_id();
-                const bool absorbing = bc.absorbing.count(id) > 0;
-                if (!absorbing && !bc.traction.count(id))
-                  continue;
-                ffev.reinit(cell, f);
-                ffev[velocity].get_function_values(current, fv_new);
-                ffev[velocity].get_function_values(old, fv_old);
-                if (!absorbing)
-                  weighted_values(traction.get(),
-                                  ffev.get_quadrature_points(),
-                                  current_time,
-                                  current_time + dt,
-                                  ctx.theta,
-                                  t);
-                for (unsigned int q = 0; q < face_quadrature.size(); ++q)
-                  {
-                    const Tensor<1, dim> v =
-                      ctx.theta * fv_new[q] + (1. - ctx.theta) * fv_old[q];
-                    const double w =
-                      ffev.JxW(q) * geometric_weight(ffev.quadrature_point(q),
-                                                     ctx.coordinates);
-                    if (absorbing)
-                      abs -=
-                        SolidKernels::dashpot_traction(
-                          v, ffev.normal_vector(q), ctx.rho, ctx.c_p, ctx.c_s) *
-                        v * w;
-                    else
-                      ext += t[q] * v * w;
-                  }
-              }
+          for (const auto &[f, absorbing] : loaded_faces(cell, bc))
+            {
+              ffev.reinit(cell, f);
+              ffev[velocity].get_function_values(current, fv_new);
+              ffev[velocity].get_function_values(old, fv_old);
+              if (!absorbing)
+                weighted_values(traction.get(),
+                                ffev.get_quadrature_points(),
+                                current_time,
+                                current_time + dt,
+                                ctx.theta,
+                                t);
+              for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+                {
+                  const Tensor<1, dim> v =
+                    ctx.theta * fv_new[q] + (1. - ctx.theta) * fv_old[q];
+                  const double w =
+                    ffev.JxW(q) *
+                    geometric_weight(ffev.quadrature_point(q), ctx.coordinates);
+                  if (absorbing)
+                    abs -= SolidKernels::dashpot_traction(v,
+                                                          ffev.normal_vector(q),
+                                                          ctx.rho,
+                                                          ctx.c_p,
+                                                          ctx.c_s) *
+                           v * w;
+                  else
+                    ext += t[q] * v * w;
+                }
+            }
         }
     external_power = Utilities::MPI::sum(ext, mpi_communicator);
     absorbed_power = Utilities::MPI::sum(abs, mpi_communicator);
