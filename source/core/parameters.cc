@@ -36,6 +36,22 @@ namespace impinge
         throw ExcInvalidInput("The entry <" + entry + "> " + what);
       }
 
+      /** 'a=1, b=2' into a map (with pi); throws on malformed pairs. */
+      std::map<std::string, double>
+      parse_constants(const std::string &text)
+      {
+        std::map<std::string, double> c = {{"pi", numbers::PI},
+                                           {"Pi", numbers::PI}};
+        for (const auto &s : Utilities::split_string_list(text, ','))
+          {
+            const auto kv = Utilities::split_string_list(s, '=');
+            if (kv.size() != 2)
+              throw std::runtime_error("not a name=value pair: " + s);
+            c[kv[0]] = Utilities::string_to_double(kv[1]);
+          }
+        return c;
+      }
+
       const std::string id_list_pattern_doc =
         " Comma separated boundary ids (see doc/geometry.md).";
     } // namespace
@@ -56,6 +72,12 @@ namespace impinge
                         "2e-3",
                         Patterns::Double(0., 1e3),
                         "Radial (or x) extent W of both boxes [m]. Seed: 8R.");
+      prm.declare_entry("Inner radius",
+                        "0",
+                        Patterns::Double(0., 1e3),
+                        "r (or x) of the left side of both boxes [m]; 0: the "
+                        "axis. A positive value makes an annulus (its left "
+                        "side keeps boundary id 0).");
       prm.declare_entry("Fluid height",
                         "1e-3",
                         Patterns::Double(0., 1e3),
@@ -98,6 +120,7 @@ namespace impinge
                             CoordinateSystem::planar :
                             CoordinateSystem::axisymmetric;
       width             = prm.get_double("Width");
+      inner_radius      = prm.get_double("Inner radius");
       fluid_height      = prm.get_double("Fluid height");
       solid_height      = prm.get_double("Solid height");
       with_fluid        = prm.get_bool("Fluid region");
@@ -253,6 +276,12 @@ namespace impinge
                         "143e6",
                         Patterns::Double(0.),
                         "p_wh [Pa]: p* = p/p_wh, stresses in units of p_wh.");
+      prm.declare_entry("Contact time",
+                        "-1",
+                        Patterns::Double(),
+                        "Time [s] at which t* = 0. Negative: the geometric "
+                        "contact time of the drop, gap / V0 (0 without a "
+                        "drop).");
       prm.leave_subsection();
     }
 
@@ -267,6 +296,7 @@ namespace impinge
       reference_length   = prm.get_double("Reference length");
       reference_velocity = prm.get_double("Reference velocity");
       reference_pressure = prm.get_double("Reference pressure");
+      contact_time       = prm.get_double("Contact time");
       prm.leave_subsection();
       if (reference_length <= 0.)
         input_error("Physics/Reference length", "must be positive.");
@@ -313,6 +343,22 @@ namespace impinge
                         "Drop the inertia term: each step solves static "
                         "equilibrium under the loads at the new time (load "
                         "stepping).");
+      prm.declare_entry("CFL number",
+                        "0",
+                        Patterns::Double(0.),
+                        "Target Courant number max |v| dt / h over the fluid "
+                        "cells [-]; the step adapts between <Minimum time "
+                        "step> and <Maximum time step>. 0: fixed <Time "
+                        "step>.");
+      prm.declare_entry("Minimum time step",
+                        "0",
+                        Patterns::Double(0.),
+                        "Lower bound of the CFL-controlled step [s].");
+      prm.declare_entry("Maximum time step",
+                        "0",
+                        Patterns::Double(0.),
+                        "Upper bound of the CFL-controlled step [s]; 0: "
+                        "<Time step>.");
       prm.leave_subsection();
     }
 
@@ -327,7 +373,15 @@ namespace impinge
       end_time     = prm.get_double("End time");
       max_steps    = prm.get_integer("Maximum number of steps");
       quasi_static = prm.get_bool("Quasi-static");
+      cfl               = prm.get_double("CFL number");
+      minimum_time_step = prm.get_double("Minimum time step");
+      maximum_time_step = prm.get_double("Maximum time step");
       prm.leave_subsection();
+      if (maximum_time_step == 0.)
+        maximum_time_step = time_step;
+      if (cfl > 0. && minimum_time_step > maximum_time_step)
+        input_error("Time stepping/Minimum time step",
+                    "exceeds <Time stepping/Maximum time step>.");
       if (time_step <= 0.)
         input_error("Time stepping/Time step", "must be positive.");
       if (end_time <= 0.)
@@ -434,6 +488,13 @@ namespace impinge
                         "4",
                         Patterns::Integer(1, 10),
                         "ML smoother sweeps per level [-].");
+      prm.declare_entry("Fluid velocity preconditioner",
+                        "ilu",
+                        Patterns::Selection("ilu|amg"),
+                        "Inner preconditioner of the velocity block when the "
+                        "mesh has fluid cells: ILU(0) (robust for the "
+                        "mass-dominated, convective fluid block at Courant "
+                        "numbers near 1) or ML AMG.");
       prm.leave_subsection();
     }
 
@@ -448,6 +509,8 @@ namespace impinge
       gmres_restart       = prm.get_integer("GMRES restart");
       amg_threshold       = prm.get_double("AMG threshold");
       amg_smoother_sweeps = prm.get_integer("AMG smoother sweeps");
+      fluid_velocity_preconditioner =
+        prm.get("Fluid velocity preconditioner");
       prm.leave_subsection();
     }
 
@@ -493,6 +556,24 @@ namespace impinge
                         "Boxes refined to at least a level, at start and "
                         "at every adaptation: 'x0, y0, x1, y1, level; ...' "
                         "with coordinates in [m].");
+      prm.declare_entry("Interface refinement",
+                        "false",
+                        Patterns::Bool(),
+                        "Keep the cells around the interface (phi in [band, "
+                        "1 - band], grown by <Interface layers> cells) at the "
+                        "maximum level and coarsen the other fluid cells "
+                        "towards the minimum level; the solid keeps the Kelly "
+                        "criterion.");
+      prm.declare_entry("Interface band",
+                        "0.01",
+                        Patterns::Double(0., 0.5),
+                        "phi threshold of the interface band [-].");
+      prm.declare_entry("Interface layers",
+                        "2",
+                        Patterns::Integer(0, 20),
+                        "Cell layers added around the band [-]; with the "
+                        "refinement interval they keep the interface inside "
+                        "the fine band between adaptations.");
       prm.leave_subsection();
     }
 
@@ -507,6 +588,9 @@ namespace impinge
       refine_fraction        = prm.get_double("Refine fraction");
       coarsen_fraction       = prm.get_double("Coarsen fraction");
       interval               = prm.get_integer("Refinement interval");
+      interface_refinement   = prm.get_bool("Interface refinement");
+      interface_band         = prm.get_double("Interface band");
+      interface_layers       = prm.get_integer("Interface layers");
       kelly_field            = prm.get("Kelly field");
       const std::string text = prm.get("Refinement regions");
       prm.leave_subsection();
@@ -649,6 +733,18 @@ namespace impinge
                         "u and v from <Displacement function> and <Velocity "
                         "function>." +
                           id_list_pattern_doc);
+      prm.declare_entry("Open",
+                        "",
+                        Patterns::List(Patterns::Integer(0, 255)),
+                        "Fluid open boundaries: traction -p_open n "
+                        "(do-nothing for p_open = 0), a backflow term against "
+                        "inflow, phi leaves with the flow and enters as "
+                        "<Fluid/Inflow phase field>; the mesh is fixed there." +
+                          id_list_pattern_doc);
+      prm.declare_entry("Open pressure",
+                        "0",
+                        Patterns::Double(),
+                        "p_open on the open boundaries [Pa].");
       prm.enter_subsection("Traction function");
       VectorFunction::declare_parameters(prm, "0; 0");
       prm.leave_subsection();
@@ -670,6 +766,8 @@ namespace impinge
       absorbing  = parse_ids(prm.get("Absorbing"));
       traction   = parse_ids(prm.get("Traction"));
       prescribed = parse_ids(prm.get("Prescribed displacement"));
+      open       = parse_ids(prm.get("Open"));
+      open_pressure = prm.get_double("Open pressure");
       prm.enter_subsection("Traction function");
       traction_function.parse_parameters(prm);
       prm.leave_subsection();
@@ -695,7 +793,8 @@ namespace impinge
                  {"Roller", &roller},
                  {"Absorbing", &absorbing},
                  {"Traction", &traction},
-                 {"Prescribed displacement", &prescribed}};
+                 {"Prescribed displacement", &prescribed},
+                 {"Open", &open}};
       for (unsigned int a = 0; a < kinds.size(); ++a)
         for (unsigned int b = a + 1; b < kinds.size(); ++b)
           for (const auto id : *kinds[a].second)
@@ -718,6 +817,42 @@ namespace impinge
       prm.enter_subsection("Velocity");
       VectorFunction::declare_parameters(prm, "0; 0");
       prm.leave_subsection();
+      prm.declare_entry("Phase field",
+                        "0",
+                        Patterns::Anything(),
+                        "phi(x, y) in the fluid [-] (muparser; 1 liquid, 0 "
+                        "gas). Replaced by the drop if <Drop radius> > 0.");
+      prm.declare_entry("Phase field constants",
+                        "",
+                        Patterns::Anything(),
+                        "Constants of <Phase field>: 'a=1, b=2'.");
+      prm.declare_entry("Drop radius",
+                        "0",
+                        Patterns::Double(0.),
+                        "R of a liquid drop (sphere in axisymmetric, circle "
+                        "in planar) [m]; 0: no drop.");
+      prm.declare_entry("Drop center",
+                        "0, 0",
+                        Patterns::List(Patterns::Double(), dim, dim),
+                        "Centre of the drop [m].");
+      prm.declare_entry("Drop velocity",
+                        "0, 0",
+                        Patterns::List(Patterns::Double(), dim, dim),
+                        "Velocity of the drop [m/s]; the gas around it starts "
+                        "with the potential flow of the moving drop.");
+      prm.declare_entry("Wall image",
+                        "true",
+                        Patterns::Bool(),
+                        "Add the mirror image of the drop's potential flow "
+                        "about y = 0, so that the initial gas velocity has no "
+                        "normal component on the wall.");
+      prm.declare_entry("Project velocity",
+                        "true",
+                        Patterns::Bool(),
+                        "Project the initial fluid velocity onto discretely "
+                        "divergence-free fields that meet the boundary "
+                        "conditions (a density-weighted projection), so that "
+                        "the first step starts without a pressure impulse.");
       prm.leave_subsection();
     }
 
@@ -731,9 +866,180 @@ namespace impinge
       prm.enter_subsection("Velocity");
       velocity.parse_parameters(prm);
       prm.leave_subsection();
+      phase_field           = prm.get("Phase field");
+      phase_field_constants = prm.get("Phase field constants");
+      drop_radius           = prm.get_double("Drop radius");
+      const auto c          = Utilities::string_to_double(
+        Utilities::split_string_list(prm.get("Drop center"), ','));
+      const auto w = Utilities::string_to_double(
+        Utilities::split_string_list(prm.get("Drop velocity"), ','));
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          drop_center[d]   = c[d];
+          drop_velocity[d] = w[d];
+        }
+      wall_image       = prm.get_bool("Wall image");
+      project_velocity = prm.get_bool("Project velocity");
       prm.leave_subsection();
+
       check_function(displacement, "Initial conditions/Displacement");
       check_function(velocity, "Initial conditions/Velocity");
+      try
+        {
+          FunctionParser<dim> parser(1);
+          parser.initialize("x,y",
+                            phase_field,
+                            parse_constants(phase_field_constants));
+          parser.value(Point<dim>(0.5, 0.5));
+        }
+      catch (...)
+        {
+          input_error("Initial conditions/Phase field",
+                      "'" + phase_field + "' (with the constants '" +
+                        phase_field_constants + "') cannot be parsed.");
+        }
+      if (drop_radius > 0. && drop_center[1] - drop_radius < 0.)
+        input_error("Initial conditions/Drop center",
+                    "puts the drop below y = 0, through the wall.");
+    }
+
+
+    // --------------------------------------------------------------- Fluid
+    double
+    Fluid::density(const double phi) const
+    {
+      const double c = std::min(1., std::max(0., phi));
+      return gas_density + (liquid_density - gas_density) * c;
+    }
+
+    double
+    Fluid::viscosity(const double phi) const
+    {
+      const double c = std::min(1., std::max(0., phi));
+      return gas_viscosity + (liquid_viscosity - gas_viscosity) * c;
+    }
+
+    void
+    Fluid::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Fluid");
+      prm.declare_entry("Liquid density",
+                        "998.2",
+                        Patterns::Double(0.),
+                        "rho of the phase phi = 1 [kg/m^3]. Seed: water.");
+      prm.declare_entry("Liquid viscosity",
+                        "1.003e-3",
+                        Patterns::Double(0.),
+                        "Dynamic viscosity of the phase phi = 1 [Pa s].");
+      prm.declare_entry("Gas density",
+                        "1.225",
+                        Patterns::Double(0.),
+                        "rho of the phase phi = 0 [kg/m^3]. Seed: air.");
+      prm.declare_entry("Gas viscosity",
+                        "1.79e-5",
+                        Patterns::Double(0.),
+                        "Dynamic viscosity of the phase phi = 0 [Pa s].");
+      prm.declare_entry("Surface tension",
+                        "0.0728",
+                        Patterns::Double(0.),
+                        "sigma [N/m].");
+      prm.declare_entry("Interface thickness",
+                        "0",
+                        Patterns::Double(0.),
+                        "epsilon of the profile phi = 1/(1 + exp(d/epsilon)) "
+                        "[m]; 0: <Interface thickness factor> times the "
+                        "finest cell edge (coarse edge / 2^Maximum level).");
+      prm.declare_entry("Interface thickness factor",
+                        "0.5",
+                        Patterns::Double(0.),
+                        "epsilon / finest cell edge [-], if <Interface "
+                        "thickness> = 0.");
+      prm.declare_entry("Mobility",
+                        "0",
+                        Patterns::Double(0.),
+                        "Velocity scale gamma of the interface "
+                        "regularisation [m/s]; 0: <Mobility factor> times the "
+                        "largest fluid speed of the previous step, at least "
+                        "<Physics/Reference velocity>.");
+      prm.declare_entry("Mobility factor",
+                        "1",
+                        Patterns::Double(0.),
+                        "gamma / max |v| [-], if <Mobility> = 0.");
+      prm.declare_entry("SUPG",
+                        "true",
+                        Patterns::Bool(),
+                        "Streamline-upwind Petrov-Galerkin term on the "
+                        "momentum equation.");
+      prm.declare_entry("Grad-div",
+                        "0",
+                        Patterns::Double(0.),
+                        "Grad-div coefficient gamma_gd / (mu + rho |v| h) "
+                        "[-]. Off by default: at the seed's density ratio it "
+                        "makes the AMG velocity solve stall "
+                        "(doc/fluid-validation.md).");
+      prm.declare_entry("Backflow",
+                        "1",
+                        Patterns::Double(0.),
+                        "beta of the backflow term on open boundaries [-].");
+      prm.declare_entry("Mesh motion",
+                        "none",
+                        Patterns::Selection("none|prescribed|harmonic"),
+                        "Displacement of the fluid mesh: none (fixed mesh, "
+                        "u = 0), prescribed (<Mesh displacement>), harmonic "
+                        "(extension of the boundary and solid displacement, "
+                        "stiffened in small cells).");
+      prm.enter_subsection("Mesh displacement");
+      VectorFunction::declare_parameters(prm, "0; 0");
+      prm.leave_subsection();
+      prm.declare_entry("Prescribed velocity",
+                        "false",
+                        Patterns::Bool(),
+                        "Take the fluid velocity from <Initial "
+                        "conditions/Velocity> at every time and solve the "
+                        "phase field only (advection tests).");
+      prm.declare_entry("Inflow phase field",
+                        "0",
+                        Patterns::Double(0., 1.),
+                        "phi carried in through open and prescribed-velocity "
+                        "boundaries [-].");
+      prm.leave_subsection();
+    }
+
+    void
+    Fluid::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Fluid");
+      liquid_density             = prm.get_double("Liquid density");
+      liquid_viscosity           = prm.get_double("Liquid viscosity");
+      gas_density                = prm.get_double("Gas density");
+      gas_viscosity              = prm.get_double("Gas viscosity");
+      surface_tension            = prm.get_double("Surface tension");
+      interface_thickness        = prm.get_double("Interface thickness");
+      interface_thickness_factor = prm.get_double("Interface thickness factor");
+      mobility                   = prm.get_double("Mobility");
+      mobility_factor            = prm.get_double("Mobility factor");
+      supg                       = prm.get_bool("SUPG");
+      grad_div                   = prm.get_double("Grad-div");
+      backflow                   = prm.get_double("Backflow");
+      mesh_motion                = prm.get("Mesh motion");
+      prm.enter_subsection("Mesh displacement");
+      mesh_displacement.parse_parameters(prm);
+      prm.leave_subsection();
+      prescribed_velocity = prm.get_bool("Prescribed velocity");
+      inflow_phase_field  = prm.get_double("Inflow phase field");
+      prm.leave_subsection();
+      if (liquid_density <= 0.)
+        input_error("Fluid/Liquid density", "must be positive.");
+      if (gas_density <= 0.)
+        input_error("Fluid/Gas density", "must be positive.");
+      if (liquid_viscosity <= 0.)
+        input_error("Fluid/Liquid viscosity", "must be positive.");
+      if (gas_viscosity <= 0.)
+        input_error("Fluid/Gas viscosity", "must be positive.");
+      if (interface_thickness == 0. && interface_thickness_factor <= 0.)
+        input_error("Fluid/Interface thickness factor",
+                    "must be positive when <Fluid/Interface thickness> = 0.");
+      check_function(mesh_displacement, "Fluid/Mesh displacement");
     }
 
 
@@ -765,6 +1071,21 @@ namespace impinge
                         "true",
                         Patterns::Bool(),
                         "One progress line per step on screen.");
+      prm.declare_entry("Profile times",
+                        "",
+                        Patterns::List(Patterns::Double()),
+                        "t* values at which profiles along the wall and the "
+                        "axis are written as CSV (profile_wall_<t*>.csv, "
+                        "profile_axis_<t*>.csv) [-].");
+      prm.declare_entry("Profile height",
+                        "0",
+                        Patterns::Double(0.),
+                        "y of the wall profile line [m]; 0: on the wall.");
+      prm.declare_entry("Wall boundary id",
+                        "1",
+                        Patterns::Integer(0, 255),
+                        "Boundary id of the substrate surface, where the wall "
+                        "pressure, force and wetted radius are measured.");
       prm.leave_subsection();
     }
 
@@ -777,6 +1098,11 @@ namespace impinge
       time_interval = prm.get_double("Time interval");
       summary_file  = prm.get("Summary file");
       progress      = prm.get_bool("Progress");
+      profile_times = Utilities::string_to_double(
+        Utilities::split_string_list(prm.get("Profile times"), ','));
+      profile_height = prm.get_double("Profile height");
+      wall_id = static_cast<types::boundary_id>(
+        prm.get_integer("Wall boundary id"));
       prm.leave_subsection();
       if (directory.empty())
         input_error("Output/Directory", "must not be empty.");
@@ -790,6 +1116,7 @@ namespace impinge
       Geometry::declare_parameters(prm);
       FiniteElements::declare_parameters(prm);
       Solid::declare_parameters(prm);
+      Fluid::declare_parameters(prm);
       Physics::declare_parameters(prm);
       TimeStepping::declare_parameters(prm);
       Newton::declare_parameters(prm);
@@ -806,6 +1133,7 @@ namespace impinge
       geometry.parse_parameters(prm);
       finite_elements.parse_parameters(prm);
       solid.parse_parameters(prm);
+      fluid.parse_parameters(prm);
       physics.parse_parameters(prm);
       time_stepping.parse_parameters(prm);
       newton.parse_parameters(prm);
@@ -817,9 +1145,30 @@ namespace impinge
       check_consistency();
     }
 
+    double
+    All::contact_time() const
+    {
+      if (physics.contact_time >= 0.)
+        return physics.contact_time;
+      const auto &ic = initial_conditions;
+      if (ic.drop_radius > 0. && ic.drop_velocity[1] < 0.)
+        return (ic.drop_center[1] - ic.drop_radius) / -ic.drop_velocity[1];
+      return 0.;
+    }
+
+    double
+    All::t_star(const double t) const
+    {
+      return (t - contact_time()) * physics.reference_velocity /
+             physics.reference_length;
+    }
+
     void
     All::check_consistency() const
     {
+      if (fluid.prescribed_velocity && fluid.mesh_motion != "none")
+        input_error("Fluid/Prescribed velocity",
+                    "needs <Fluid/Mesh motion> = none.");
       if (linear_solver.method == "direct" &&
           linear_solver.direct_solver == "umfpack" &&
           Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
@@ -829,7 +1178,7 @@ namespace impinge
         input_error("Mesh refinement/Initial global refinements",
                     "exceeds <Mesh refinement/Maximum level>.");
       if (geometry.coordinate_system == CoordinateSystem::axisymmetric &&
-          geometry.mesh_file.empty() &&
+          geometry.mesh_file.empty() && geometry.inner_radius == 0. &&
           boundary_conditions.roller.count(BoundaryId::axis) == 0 &&
           boundary_conditions.fixed.count(BoundaryId::axis) == 0)
         input_error("Boundary conditions/Roller",

@@ -65,8 +65,11 @@ namespace impinge
                         p.fluid_height / n_cells(p.fluid_height));
       GridGenerator::subdivided_hyper_rectangle(triangulation,
                                                 steps,
-                                                Point<dim>(0., z_min),
-                                                Point<dim>(p.width, z_max));
+                                                Point<dim>(p.inner_radius,
+                                                           z_min),
+                                                Point<dim>(p.inner_radius +
+                                                             p.width,
+                                                           z_max));
 
       // Ids by position. A tolerance relative to the cell size keeps the
       // test robust to round-off in the generated vertices.
@@ -80,9 +83,9 @@ namespace impinge
               {
                 const Point<dim>   c = cell->face(f)->center();
                 types::boundary_id id;
-                if (std::abs(c[0]) < tol)
+                if (std::abs(c[0] - p.inner_radius) < tol)
                   id = BoundaryId::axis;
-                else if (std::abs(c[0] - p.width) < tol)
+                else if (std::abs(c[0] - p.inner_radius - p.width) < tol)
                   id = solid ? BoundaryId::solid_side : BoundaryId::fluid_side;
                 else if (std::abs(c[1] - z_min) < tol && p.with_solid)
                   id = BoundaryId::solid_bottom;

@@ -6,11 +6,14 @@
 #include <deal.II/numerics/data_out.h>
 
 #include <impinge/geometry/mesh.h>
+#include <impinge/physics/fluid_kernels.h>
 #include <impinge/physics/solid_kernels.h>
 #include <impinge/postprocess/stress_postprocessor.h>
 #include <impinge/solver/block_preconditioner.h>
 #include <impinge/solver/simulator.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -88,7 +91,131 @@ namespace impinge
     q.max_von_mises = Utilities::MPI::max(q.max_von_mises, mpi_communicator);
     q.max_displacement =
       Utilities::MPI::max(q.max_displacement, mpi_communicator);
+    if (has_fluid)
+      add_fluid_quantities(q);
     return q;
+  }
+
+  void
+  Simulator::add_fluid_quantities(StepQuantities &q) const
+  {
+    const auto                       cs  = prm.geometry.coordinate_system;
+    const bool                       axi = cs == CoordinateSystem::axisymmetric;
+    const auto                      &fp  = prm.fluid;
+    const QGauss<dim>                quadrature(fe.degree + 1);
+    const QGauss<dim - 1>            face_quadrature(fe.degree + 1);
+    const UpdateFlags                flags = update_values | update_gradients |
+                              update_quadrature_points | update_JxW_values;
+    FEValues<dim>                    fev(mapping, fe, quadrature, flags);
+    FEFaceValues<dim>                ffev(mapping,
+                           fe,
+                           face_quadrature,
+                           flags | update_normal_vectors);
+    const FEValuesExtractors::Vector velocity(Layout::velocity);
+    const FEValuesExtractors::Vector displacement(Layout::displacement);
+    const FEValuesExtractors::Scalar pressure(Layout::pressure);
+    const FEValuesExtractors::Scalar phase(Layout::phase_field);
+    const unsigned int               nq = quadrature.size();
+    std::vector<Tensor<1, dim>>      v(nq), u(nq);
+    std::vector<Tensor<2, dim>>      grad_u(nq), grad_v(nq);
+    std::vector<double>              p(nq), phi(nq);
+    std::vector<Tensor<1, dim>>      grad_phi(nq);
+
+    double volume = 0., ke = 0., max_p = -1e300, min_p = 1e300;
+    double min_phi = 1e300, max_phi = -1e300, y_moment = 0., vy_moment = 0.;
+    double measure = 0., max_vr = -1e300, max_speed = 0.;
+    double wall_p = -1e300, force = 0., wetted = 0.;
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->is_locally_owned() && !Geometry::is_solid(cell))
+        {
+          fev.reinit(cell);
+          fev[velocity].get_function_values(current, v);
+          fev[displacement].get_function_values(current, u);
+          fev[displacement].get_function_gradients(current, grad_u);
+          fev[pressure].get_function_values(current, p);
+          fev[phase].get_function_values(current, phi);
+          fev[phase].get_function_gradients(current, grad_phi);
+          for (unsigned int k = 0; k < nq; ++k)
+            {
+              const Point<dim> &X = fev.quadrature_point(k);
+              const Tensor<2, 3> F = SolidKernels::deformation_gradient(
+                SolidKernels::lifted_gradient(grad_u[k], u[k][0], X[0], cs));
+              const Tensor<2, 3> Finv =
+                FluidKernels::inverse_deformation_gradient(F);
+              const double w = fev.JxW(k) * FluidKernels::jacobian(F) *
+                               (axi ? 2. * numbers::PI * X[0] : 1.);
+              const double rho = fp.density(phi[k]);
+              volume += phi[k] * w;
+              ke += 0.5 * rho * (v[k] * v[k]) * w;
+              y_moment += phi[k] * (X[1] + u[k][1]) * w;
+              vy_moment += phi[k] * v[k][1] * w;
+              measure +=
+                FluidKernels::spatial_gradient(Finv, grad_phi[k]).norm() * w;
+              max_p     = std::max(max_p, p[k]);
+              min_p     = std::min(min_p, p[k]);
+              min_phi   = std::min(min_phi, phi[k]);
+              max_phi   = std::max(max_phi, phi[k]);
+              max_vr    = std::max(max_vr, v[k][0]);
+              max_speed = std::max(max_speed, v[k].norm());
+            }
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary() &&
+                cell->face(f)->boundary_id() == prm.output.wall_id)
+              {
+                ffev.reinit(cell, f);
+                const unsigned int nf = face_quadrature.size();
+                std::vector<double>         pf(nf), phif(nf);
+                std::vector<Tensor<2, dim>> gvf(nf);
+                ffev[pressure].get_function_values(current, pf);
+                ffev[phase].get_function_values(current, phif);
+                ffev[velocity].get_function_gradients(current, gvf);
+                for (unsigned int k = 0; k < nf; ++k)
+                  {
+                    const Point<dim>     &X = ffev.quadrature_point(k);
+                    const Tensor<1, dim> &n = ffev.normal_vector(k);
+                    const double          w =
+                      ffev.JxW(k) * (axi ? 2. * numbers::PI * X[0] : 1.);
+                    // Normal force on the wall: -n.sigma.n with the fluid's
+                    // outward normal n.
+                    const double tau_nn = 2. * fp.viscosity(phif[k]) *
+                                          (n * (gvf[k] * n));
+                    force += (pf[k] - tau_nn) * w;
+                    wall_p = std::max(wall_p, pf[k]);
+                    if (phif[k] > 0.5)
+                      wetted = std::max(wetted, X[0]);
+                  }
+              }
+        }
+    const MPI_Comm c       = mpi_communicator;
+    q.liquid_volume        = Utilities::MPI::sum(volume, c);
+    q.fluid_kinetic_energy = Utilities::MPI::sum(ke, c);
+    const double ym        = Utilities::MPI::sum(y_moment, c);
+    const double vym       = Utilities::MPI::sum(vy_moment, c);
+    q.interface_measure    = Utilities::MPI::sum(measure, c);
+    q.wall_force           = Utilities::MPI::sum(force, c);
+    q.max_pressure         = Utilities::MPI::max(max_p, c);
+    q.min_pressure         = Utilities::MPI::min(min_p, c);
+    q.min_phi              = Utilities::MPI::min(min_phi, c);
+    q.max_phi              = Utilities::MPI::max(max_phi, c);
+    q.max_radial_velocity  = Utilities::MPI::max(max_vr, c);
+    q.max_fluid_speed      = Utilities::MPI::max(max_speed, c);
+    q.max_wall_pressure    = Utilities::MPI::max(wall_p, c);
+    if (q.max_wall_pressure < -1e299)
+      q.max_wall_pressure = 0.;
+    q.wetted_radius = Utilities::MPI::max(wetted, c);
+    if (q.liquid_volume > 0.)
+      {
+        q.centroid_y       = ym / q.liquid_volume;
+        q.phase_velocity_y = vym / q.liquid_volume;
+        // Perimeter (area) of the circle (sphere) of the same area (volume)
+        // over the measured one.
+        const double V = q.liquid_volume;
+        const double equal =
+          axi ? std::pow(numbers::PI, 1. / 3.) * std::pow(6. * V, 2. / 3.) :
+                2. * std::sqrt(numbers::PI * V);
+        q.circularity =
+          q.interface_measure > 0. ? equal / q.interface_measure : 0.;
+      }
   }
 
   void
@@ -110,7 +237,10 @@ namespace impinge
         *time_series
           << "step,time,t_star,dt,newton_iterations,linear_iterations,n_dofs,"
              "n_cells,max_von_mises,max_displacement,kinetic_energy,"
-             "elastic_energy,external_work,absorbed_energy\n";
+             "elastic_energy,external_work,absorbed_energy,liquid_volume,"
+             "max_wall_pressure,wall_force,wetted_radius,max_radial_velocity,"
+             "fluid_kinetic_energy,max_pressure,min_phi,max_phi,centroid_y,"
+             "phase_velocity_y,circularity\n";
       }
     MPI_Barrier(mpi_communicator);
 
@@ -134,9 +264,7 @@ namespace impinge
       return;
     const auto &q = stats.last;
     *time_series << step_number << ',' << sci(current_time, 10) << ','
-                 << sci(current_time * prm.physics.reference_velocity /
-                          prm.physics.reference_length,
-                        8)
+                 << sci(prm.t_star(current_time), 8)
                  << ',' << sci(current_dt, 6) << ',' << newton_iterations << ','
                  << linear_iterations << ',' << dofs.n_dofs() << ','
                  << triangulation.n_global_active_cells() << ','
@@ -144,7 +272,16 @@ namespace impinge
                  << ',' << sci(q.kinetic_energy, 10) << ','
                  << sci(q.elastic_energy, 10) << ','
                  << sci(stats.external_work, 10) << ','
-                 << sci(stats.absorbed_energy, 10) << '\n';
+                 << sci(stats.absorbed_energy, 10) << ','
+                 << sci(q.liquid_volume, 10) << ','
+                 << sci(q.max_wall_pressure, 8) << ',' << sci(q.wall_force, 8)
+                 << ',' << sci(q.wetted_radius, 6) << ','
+                 << sci(q.max_radial_velocity, 6) << ','
+                 << sci(q.fluid_kinetic_energy, 8) << ','
+                 << sci(q.max_pressure, 8) << ',' << sci(q.min_phi, 4) << ','
+                 << sci(q.max_phi, 4) << ',' << sci(q.centroid_y, 8) << ','
+                 << sci(q.phase_velocity_y, 8) << ','
+                 << sci(q.circularity, 6) << '\n';
     time_series->flush();
   }
 
@@ -171,6 +308,9 @@ namespace impinge
                              DataOut<dim>::type_dof_data,
                              interpretation);
     data_out.add_data_vector(current, stress);
+    FluidPostprocessor fluid(prm);
+    if (has_fluid)
+      data_out.add_data_vector(current, fluid);
 
     Vector<float> material(triangulation.n_active_cells()),
       partition(triangulation.n_active_cells());
@@ -210,6 +350,80 @@ namespace impinge
   }
 
   void
+  Simulator::write_profiles(const double t_star) const
+  {
+    TimerOutput::Scope t(timer, "output");
+    const double       R  = prm.physics.reference_length;
+    const double       V0 = prm.physics.reference_velocity;
+    const double       P  = prm.physics.reference_pressure;
+    const double       y0 = prm.output.profile_height;
+    const QGauss<1>    line(3);
+
+    // Rows (position along the line, p, v_x, v_y, phi) from the owned fluid
+    // cells the line crosses: the wall line y = y0 and the axis x = 0.
+    for (const bool wall : {true, false})
+      {
+        std::vector<std::array<double, 5>> rows;
+        for (const auto &cell : dofs.active_cell_iterators())
+          if (cell->is_locally_owned() && !Geometry::is_solid(cell))
+            {
+              const auto [lo, hi] = cell->bounding_box().get_boundary_points();
+              const unsigned int across = wall ? 1 : 0, along = wall ? 0 : 1;
+              const double       c      = wall ? y0 : 0.;
+              if (c < lo[across] || c >= hi[across])
+                continue;
+              std::vector<Point<dim>> unit(line.size());
+              for (unsigned int k = 0; k < line.size(); ++k)
+                {
+                  Point<dim> x;
+                  x[along] =
+                    lo[along] + line.point(k)[0] * (hi[along] - lo[along]);
+                  x[across] = c;
+                  unit[k]   = mapping.transform_real_to_unit_cell(cell, x);
+                  // Keep the points inside the reference cell.
+                  for (unsigned int d = 0; d < dim; ++d)
+                    unit[k][d] = std::min(1., std::max(0., unit[k][d]));
+                }
+              FEValues<dim> fev(mapping,
+                                fe,
+                                Quadrature<dim>(unit),
+                                update_values | update_quadrature_points);
+              fev.reinit(cell);
+              std::vector<Vector<double>> values(unit.size(),
+                                                 Vector<double>(
+                                                   Layout::n_components));
+              fev.get_function_values(current, values);
+              for (unsigned int k = 0; k < unit.size(); ++k)
+                rows.push_back({{fev.quadrature_point(k)[along] / R,
+                                values[k][Layout::pressure] / P,
+                                values[k][Layout::velocity] / V0,
+                                values[k][Layout::velocity + 1] / V0,
+                                values[k][Layout::phase_field]}});
+            }
+        const auto all = Utilities::MPI::gather(mpi_communicator, rows, 0);
+        if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
+          continue;
+        std::vector<std::array<double, 5>> merged;
+        for (const auto &r : all)
+          merged.insert(merged.end(), r.begin(), r.end());
+        std::sort(merged.begin(), merged.end());
+        char tag[32];
+        std::snprintf(tag, sizeof(tag), "%.4f", t_star);
+        const std::string name = prm.output.directory + "/profile_" +
+                                 (wall ? "wall_" : "axis_") + tag + ".csv";
+        {
+          std::ofstream out(name + ".tmp");
+          out << (wall ? "r_star" : "z_star")
+              << ",p_star,V_r_star,V_z_star,phi\n";
+          for (const auto &r : merged)
+            out << sci(r[0], 6) << ',' << sci(r[1], 6) << ',' << sci(r[2], 6)
+                << ',' << sci(r[3], 6) << ',' << sci(r[4], 4) << '\n';
+        }
+        std::filesystem::rename(name + ".tmp", name);
+      }
+  }
+
+  void
   Simulator::print_progress(const double wall_seconds) const
   {
     if (!prm.output.progress)
@@ -221,8 +435,7 @@ namespace impinge
                         std::max(0., prm.time_stepping.end_time - current_time);
     pcout << "step " << std::setw(5) << step_number << "  t* " << std::setw(10)
           << std::setprecision(4)
-          << current_time * prm.physics.reference_velocity /
-               prm.physics.reference_length
+          << prm.t_star(current_time)
           << "  dt " << sci(current_dt, 2) << "  newton " << newton_iterations
           << "  linear " << std::setw(4) << linear_iterations << "  dofs "
           << dofs.n_dofs() << "  wall " << std::fixed << std::setprecision(2)
@@ -307,6 +520,26 @@ namespace impinge
         << "mean Cauchy stress [Pa] (rr, zz, rz, tt): " << sci(m[0][0], 4)
         << ' ' << sci(m[1][1], 4) << ' ' << sci(m[0][1], 4) << ' '
         << sci(m[2][2], 4) << '\n';
+
+    if (has_fluid)
+      {
+        out << "liquid volume, initial [m^3]: "
+            << sci(s.initial_liquid_volume, 5) << '\n'
+            << "max relative liquid volume drift: "
+            << sci(s.max_volume_drift, 2) << '\n'
+            << "phi range over the run: " << sci(s.min_phi, 2) << ' '
+            << sci(s.max_phi, 2) << '\n'
+            << "max wall pressure [Pa]: " << sci(s.max_wall_pressure, 4)
+            << " at t* " << sci(prm.t_star(s.time_of_max_wall_pressure), 3)
+            << '\n'
+            << "final wall force [N]: " << sci(s.last.wall_force, 4) << '\n'
+            << "final wetted radius [m]: " << sci(s.last.wetted_radius, 3)
+            << '\n'
+            << "final max fluid speed [m/s]: "
+            << sci(s.last.max_fluid_speed, 3) << '\n'
+            << "final pressure range [Pa]: " << sci(s.last.min_pressure, 4)
+            << ' ' << sci(s.last.max_pressure, 4) << '\n';
+      }
 
     // Newton's order of convergence over the first step: the best observed
     // log-ratio of successive residual reductions above round-off (linear

@@ -62,4 +62,45 @@ namespace impinge
   {
     return update_values | update_gradients | update_quadrature_points;
   }
+
+
+  FluidPostprocessor::FluidPostprocessor(const Parameters::All &parameters)
+    : prm(parameters)
+  {}
+
+  void
+  FluidPostprocessor::evaluate_vector_field(
+    const DataPostprocessorInputs::Vector<dim> &inputs,
+    std::vector<Vector<double>>                &computed) const
+  {
+    for (unsigned int q = 0; q < computed.size(); ++q)
+      {
+        const double phi = inputs.solution_values[q][Layout::phase_field];
+        const auto  &g   = inputs.solution_gradients[q];
+        computed[q][0]   = prm.fluid.density(phi);
+        computed[q][1]   = prm.fluid.viscosity(phi);
+        computed[q][2] =
+          g[Layout::velocity][1] - g[Layout::velocity + 1][0];
+      }
+  }
+
+  std::vector<std::string>
+  FluidPostprocessor::get_names() const
+  {
+    return {"density", "viscosity", "vorticity"};
+  }
+
+  std::vector<DataComponentInterpretation::DataComponentInterpretation>
+  FluidPostprocessor::get_data_component_interpretation() const
+  {
+    return std::vector<
+      DataComponentInterpretation::DataComponentInterpretation>(
+      3, DataComponentInterpretation::component_is_scalar);
+  }
+
+  UpdateFlags
+  FluidPostprocessor::get_needed_update_flags() const
+  {
+    return update_values | update_gradients;
+  }
 } // namespace impinge

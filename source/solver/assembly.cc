@@ -9,6 +9,7 @@
 
 #include <impinge/core/sacado_sfad.h>
 #include <impinge/geometry/mesh.h>
+#include <impinge/physics/fluid_kernels.h>
 #include <impinge/physics/solid_kernels.h>
 #include <impinge/solver/block_preconditioner.h>
 #include <impinge/solver/simulator.h>
@@ -37,7 +38,44 @@ namespace impinge
       double           dt;
       double           rho, lambda, mu, c_p, c_s;
       Tensor<1, dim>   gravity;
-      double           trivial_row_scale; ///< p, phi rows in the solid
+    };
+
+    /** Data of one step that the fluid residual needs (doc/fluid.md). */
+    struct FluidContext
+    {
+      double rho_l, rho_g, mu_l, mu_g;
+      double sigma;    ///< surface tension [N/m]
+      double epsilon;  ///< interface thickness [m]
+      double gamma;    ///< regularisation velocity [m/s]
+      double delta;    ///< regularisation of |grad phi| [1/m]
+      bool   supg;
+      double grad_div; ///< [-]
+      double backflow; ///< [-]
+      double p_open;   ///< [Pa]
+      double phi_inflow;
+      bool   mesh_rows; ///< assemble the harmonic mesh equation
+      double mesh_scale; ///< rho_l / dt h_c^2 [kg/(m s)]
+      double coarse_h;   ///< [m]
+      unsigned int velocity_degree;
+
+      template <typename Number>
+      Number
+      clamp(const Number &phi) const
+      {
+        return phi < 0. ? Number(0.) : phi > 1. ? Number(1.) : phi;
+      }
+      template <typename Number>
+      Number
+      density(const Number &phi) const
+      {
+        return rho_g + (rho_l - rho_g) * clamp(phi);
+      }
+      template <typename Number>
+      Number
+      viscosity(const Number &phi) const
+      {
+        return mu_g + (mu_l - mu_g) * clamp(phi);
+      }
     };
 
     /** Weight of a quadrature point: 2 pi r in axisymmetric. */
@@ -54,6 +92,10 @@ namespace impinge
       Tensor<1, dim, Number> v, u;
       Tensor<2, dim, Number> grad_u;
       Number                 p = 0., phi = 0.;
+      // Filled by evaluate_fluid() only.
+      Tensor<2, dim, Number> grad_v;
+      Tensor<1, dim, Number> grad_p, grad_phi;
+      Tensor<3, dim, Number> hessian_v;
     };
 
     template <typename Number>
@@ -85,11 +127,324 @@ namespace impinge
       return f;
     }
 
+    /** All fields with gradients (and velocity Hessians if @p hessians). */
+    template <typename Number>
+    PointFields<Number>
+    evaluate_fluid(const FEValuesBase<dim>         &fev,
+                   const std::vector<unsigned int> &component,
+                   const std::vector<Number>       &x,
+                   const unsigned int               q,
+                   const bool                       hessians)
+    {
+      PointFields<Number> f;
+      for (unsigned int j = 0; j < x.size(); ++j)
+        {
+          const unsigned int    c = component[j];
+          const double          N = fev.shape_value(j, q);
+          const Tensor<1, dim> &G = fev.shape_grad(j, q);
+          if (c < Layout::displacement)
+            {
+              const unsigned int d = c - Layout::velocity;
+              f.v[d] += x[j] * N;
+              for (unsigned int k = 0; k < dim; ++k)
+                f.grad_v[d][k] += x[j] * G[k];
+              if (hessians)
+                {
+                  const Tensor<2, dim> &H = fev.shape_hessian(j, q);
+                  for (unsigned int k = 0; k < dim; ++k)
+                    for (unsigned int l = 0; l < dim; ++l)
+                      f.hessian_v[d][k][l] += x[j] * H[k][l];
+                }
+            }
+          else if (c < Layout::pressure)
+            {
+              const unsigned int d = c - Layout::displacement;
+              f.u[d] += x[j] * N;
+              for (unsigned int k = 0; k < dim; ++k)
+                f.grad_u[d][k] += x[j] * G[k];
+            }
+          else if (c == Layout::pressure)
+            {
+              f.p += x[j] * N;
+              for (unsigned int k = 0; k < dim; ++k)
+                f.grad_p[k] += x[j] * G[k];
+            }
+          else
+            {
+              f.phi += x[j] * N;
+              for (unsigned int k = 0; k < dim; ++k)
+                f.grad_phi[k] += x[j] * G[k];
+            }
+        }
+      return f;
+    }
+
+    /** Geometry of the ALE map at one point: F, F^{-1}, J. */
+    template <typename Number>
+    struct ALEGeometry
+    {
+      Tensor<2, 3, Number> F, Finv;
+      Number               J;
+    };
+
+    template <typename Number>
+    ALEGeometry<Number>
+    ale_geometry(const Tensor<2, dim, Number> &grad_u,
+                 const Number                 &u_r,
+                 const double                  r,
+                 const CoordinateSystem        c)
+    {
+      ALEGeometry<Number> g;
+      g.F = SolidKernels::deformation_gradient(
+        SolidKernels::lifted_gradient(grad_u, u_r, r, c));
+      g.Finv = FluidKernels::inverse_deformation_gradient(g.F);
+      g.J    = FluidKernels::jacobian(g.F);
+      return g;
+    }
+
+    /**
+     * Residual of a fluid cell (doc/fluid.md, eqs. (F1)-(F6)): ALE momentum
+     * on the reference configuration with SUPG and grad-div terms and the
+     * capillary stress, continuity, the conservative phase field (geometry
+     * at the midpoint of the step, which keeps it free of mesh-motion
+     * errors), and the harmonic mesh equation if the mesh moves with it.
+     */
+    template <typename Number>
+    void
+    fluid_cell_residual(const FEValues<dim>               &fev,
+                        const std::vector<unsigned int>   &component,
+                        const std::vector<Number>         &x,
+                        const std::vector<double>         &x_old,
+                        const std::vector<Tensor<1, dim>> &body_force,
+                        const StepContext                 &ctx,
+                        const FluidContext                &fc,
+                        const double                       cell_h,
+                        std::vector<Number>               &R)
+    {
+      using namespace SolidKernels;
+      using namespace FluidKernels;
+      using std::sqrt;
+      const auto   cs  = ctx.coordinates;
+      const bool   axi = cs == CoordinateSystem::axisymmetric;
+      const double dt  = ctx.dt;
+      const double h   = cell_h / fc.velocity_degree;
+      const double mesh_k =
+        fc.mesh_scale * std::pow(fc.coarse_h / cell_h, 1.);
+      for (auto &r : R)
+        r = 0.;
+
+      for (unsigned int q = 0; q < fev.n_quadrature_points; ++q)
+        {
+          const Point<dim> &X = fev.quadrature_point(q);
+          const double      r = X[0];
+          const double      w = fev.JxW(q) * geometric_weight(X, cs);
+
+          const PointFields<Number> now =
+            evaluate_fluid(fev, component, x, q, fc.supg);
+          const PointFields<double> was =
+            evaluate_fluid(fev, component, x_old, q, false);
+
+          // Geometry at t_{n+1}, t_n and the midpoint.
+          const ALEGeometry<Number> g = ale_geometry(now.grad_u, now.u[0], r, cs);
+          const ALEGeometry<double> g_old =
+            ale_geometry(was.grad_u, was.u[0], r, cs);
+          Tensor<2, dim, Number> grad_u_mid;
+          for (unsigned int i = 0; i < dim; ++i)
+            for (unsigned int j = 0; j < dim; ++j)
+              grad_u_mid[i][j] = 0.5 * (now.grad_u[i][j] + was.grad_u[i][j]);
+          const ALEGeometry<Number> g_mid = ale_geometry(
+            grad_u_mid, Number(0.5 * (now.u[0] + was.u[0])), r, cs);
+
+          // Convective velocity a = v - w, w = du/dt.
+          Tensor<1, dim, Number> a;
+          for (unsigned int d = 0; d < dim; ++d)
+            a[d] = now.v[d] - (now.u[d] - was.u[d]) / dt;
+
+          const Number rho = fc.density(now.phi);
+          const Number mu  = fc.viscosity(now.phi);
+          const Tensor<2, 3, Number> L = product(
+            lifted_gradient(now.grad_v, now.v[0], r, cs), g.Finv);
+          const Number div_v = L[0][0] + L[1][1] + L[2][2];
+          const Tensor<1, dim, Number> grad_x_phi =
+            spatial_gradient(g.Finv, now.grad_phi);
+          Tensor<2, 3, Number> stress = newtonian_stress(L, now.p, mu);
+          stress += capillary_stress(grad_x_phi, fc.sigma, fc.delta, cs);
+
+          // Strong momentum residual for SUPG. The viscous term uses the
+          // reference Hessians (exact on a fixed mesh) and the axisymmetric
+          // vector Laplacian; the capillary force is not part of it.
+          Tensor<1, dim, Number> r_m;
+          Number                 speed = 0.;
+          Number                 tau   = 0.;
+          if (fc.supg)
+            {
+              const Tensor<1, dim, Number> grad_x_p =
+                spatial_gradient(g.Finv, now.grad_p);
+              Tensor<1, dim, Number> grad_mu;
+              if (now.phi > 0. && now.phi < 1.)
+                for (unsigned int k = 0; k < dim; ++k)
+                  grad_mu[k] = (fc.mu_l - fc.mu_g) * grad_x_phi[k];
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  Number conv = 0., lap = 0., strain = 0.;
+                  for (unsigned int k = 0; k < dim; ++k)
+                    {
+                      conv += L[d][k] * a[k];
+                      lap += now.hessian_v[d][k][k];
+                      strain +=
+                        (L[d][k] + L[k][d]) * grad_mu[k];
+                    }
+                  if (axi)
+                    {
+                      lap += now.grad_v[d][0] / r;
+                      if (d == 0)
+                        lap -= now.v[0] / (r * r);
+                    }
+                  r_m[d] = rho * ((now.v[d] - was.v[d]) / dt + conv) +
+                           grad_x_p[d] - mu * lap - strain -
+                           rho * ctx.gravity[d] - body_force[q][d];
+                }
+              speed = sqrt(a * a + 1e-30);
+              tau   = supg_tau(rho, mu, speed, h, dt);
+            }
+          const Number gamma_gd =
+            fc.grad_div * (mu + rho * sqrt(a * a + 1e-30) * h);
+
+          // Phase field: midpoint geometry, normal from t_n.
+          const Tensor<1, dim, Number> grad_m_phi =
+            spatial_gradient(g_mid.Finv, now.grad_phi);
+          Tensor<1, dim> n_old;
+          {
+            Tensor<1, dim> g0;
+            for (unsigned int k = 0; k < dim; ++k)
+              for (unsigned int m = 0; m < dim; ++m)
+                g0[k] += g_old.Finv[m][k] * was.grad_phi[m];
+            n_old = -g0 / std::sqrt(g0 * g0 + fc.delta * fc.delta);
+          }
+          const Tensor<1, dim, Number> flux = regularisation_flux(
+            now.phi, grad_m_phi, n_old, fc.gamma, fc.epsilon);
+
+          for (unsigned int i = 0; i < x.size(); ++i)
+            {
+              const unsigned int    c = component[i];
+              const double          N = fev.shape_value(i, q);
+              const Tensor<1, dim> &G = fev.shape_grad(i, q);
+              if (c < Layout::displacement)
+                {
+                  const unsigned int d = c - Layout::velocity;
+                  // Row d of grad_x psi = Grad psi F^{-1}, with the hoop
+                  // entry psi_r / r.
+                  Tensor<1, dim, Number> gx = spatial_gradient(g.Finv, G);
+                  Number                 m  = 0.;
+                  Number                 div_psi = gx[d];
+                  for (unsigned int k = 0; k < dim; ++k)
+                    m += stress[d][k] * gx[k];
+                  if (axi && d == 0)
+                    {
+                      const Number hoop = (N / r) * g.Finv[2][2];
+                      m += stress[2][2] * hoop;
+                      div_psi += hoop;
+                    }
+                  Number conv = 0.;
+                  for (unsigned int k = 0; k < dim; ++k)
+                    conv += L[d][k] * a[k];
+                  m += rho * ((now.v[d] - was.v[d]) / dt + conv) * N;
+                  m -= (rho * ctx.gravity[d] + body_force[q][d]) * N;
+                  m += gamma_gd * div_v * div_psi;
+                  if (fc.supg)
+                    m += tau * rho * (a * gx) * r_m[d];
+                  R[i] += w * g.J * m;
+                }
+              else if (c < Layout::pressure)
+                {
+                  if (fc.mesh_rows)
+                    {
+                      const unsigned int d = c - Layout::displacement;
+                      Number             m = 0.;
+                      for (unsigned int k = 0; k < dim; ++k)
+                        m += now.grad_u[d][k] * G[k];
+                      R[i] += fev.JxW(q) * mesh_k * m;
+                    }
+                }
+              else if (c == Layout::pressure)
+                R[i] -= w * g.J * N * div_v;
+              else
+                {
+                  const Tensor<1, dim, Number> gm =
+                    spatial_gradient(g_mid.Finv, G);
+                  R[i] += w * ((g.J * now.phi - g_old.J * was.phi) / dt * N -
+                               g_mid.J * now.phi * (a * gm) +
+                               g_mid.J * (flux * gm));
+                }
+            }
+        }
+    }
+
+    /**
+     * Boundary residual of a fluid cell: on open faces the traction
+     * -p_open n and the backflow term -beta rho / 2 min(a.n, 0) v; on open
+     * and prescribed-velocity faces the convective flux of phi (upwind:
+     * phi leaves with the flow and enters as the inflow value).
+     */
+    template <typename Number>
+    void
+    fluid_face_residual(const FEFaceValues<dim>         &fev,
+                        const std::vector<unsigned int> &component,
+                        const std::vector<Number>       &x,
+                        const std::vector<double>       &x_old,
+                        const bool                       open,
+                        const StepContext               &ctx,
+                        const FluidContext              &fc,
+                        std::vector<Number>             &R)
+    {
+      using namespace FluidKernels;
+      const auto cs = ctx.coordinates;
+      for (unsigned int q = 0; q < fev.n_quadrature_points; ++q)
+        {
+          const Point<dim> &X = fev.quadrature_point(q);
+          const double      w = fev.JxW(q) * geometric_weight(X, cs);
+          const PointFields<Number> now =
+            evaluate_fluid(fev, component, x, q, false);
+          const PointFields<double> was =
+            evaluate_fluid(fev, component, x_old, q, false);
+          const ALEGeometry<Number> g =
+            ale_geometry(now.grad_u, now.u[0], X[0], cs);
+          // Nanson: n ds = J F^{-T} N dS.
+          Tensor<1, dim, Number> nds =
+            spatial_gradient(g.Finv, fev.normal_vector(q));
+          nds *= g.J;
+          Tensor<1, dim, Number> a;
+          for (unsigned int d = 0; d < dim; ++d)
+            a[d] = now.v[d] - (now.u[d] - was.u[d]) / ctx.dt;
+          const Number flow    = a * nds;
+          const Number phi_b   = flow > 0. ? now.phi : Number(fc.phi_inflow);
+          const Number rho     = fc.density(now.phi);
+          const Number inflow  = flow < 0. ? flow : Number(0.);
+          for (unsigned int i = 0; i < x.size(); ++i)
+            {
+              const unsigned int c = component[i];
+              const double       N = fev.shape_value(i, q);
+              if (c < Layout::displacement && open)
+                {
+                  const unsigned int d = c - Layout::velocity;
+                  R[i] += w *
+                          (fc.p_open * nds[d] -
+                           0.5 * fc.backflow * rho * inflow * now.v[d]) *
+                          N;
+                }
+              else if (c == Layout::phase_field)
+                R[i] += w * phi_b * flow * N;
+            }
+        }
+    }
+
     /**
      * Residual of a solid cell (doc/formulation.md, eqs. (S4)-(S6)):
      * momentum rows tested with the velocity shape functions, kinematic rows
-     * tested with the displacement shape functions, and the trivially
-     * extended pressure and phase field.
+     * tested with the displacement shape functions. The pressure and phase
+     * field DoFs of solid cells that touch no fluid cell are constrained to
+     * zero (Simulator::make_constraints()); those on the interface belong to
+     * the fluid rows.
      */
     template <typename Number>
     void
@@ -161,10 +516,6 @@ namespace impinge
                   R[i] += w * ctx.rho *
                           ((now.u[d] - was.u[d]) / ctx.dt - v_eff[d]) * N;
                 }
-              else if (c == Layout::pressure)
-                R[i] += w * ctx.trivial_row_scale * now.p * N;
-              else
-                R[i] += w * ctx.trivial_row_scale * now.phi * N;
             }
         }
     }
@@ -229,6 +580,130 @@ namespace impinge
       return faces;
     }
 
+    /** The boundary faces of a fluid cell with fluid face terms, as (face
+     * index, open): open boundaries and prescribed-velocity inflow. */
+    template <typename CellIterator>
+    std::vector<std::pair<unsigned int, bool>>
+    fluid_faces(const CellIterator                   &cell,
+                const Parameters::BoundaryConditions &bc)
+    {
+      std::vector<std::pair<unsigned int, bool>> faces;
+      for (const auto f : cell->face_indices())
+        if (cell->face(f)->at_boundary())
+          {
+            const auto id = cell->face(f)->boundary_id();
+            if (bc.open.count(id))
+              faces.emplace_back(f, true);
+            else if (bc.prescribed.count(id))
+              faces.emplace_back(f, false);
+          }
+      return faces;
+    }
+
+    /**
+     * Cell matrices of the Cahouet-Chabard Schur complement approximation
+     * (doc/solver.md): the pressure mass weighted with 1/(mu + gamma_gd) and
+     * the pressure Laplacian weighted with 1/rho, with a Nitsche-like
+     * penalty on open faces where the pressure is given.
+     */
+    template <typename CellIterator>
+    void
+    schur_cell_matrices(const FEValues<dim>                             &fev,
+                        const std::vector<unsigned int>                 &p_local,
+                        const std::vector<double>                       &x,
+                        const std::vector<unsigned int>                 &component,
+                        const FluidContext                              &fc,
+                        const double                                     cell_h,
+                        const std::vector<std::pair<unsigned int, bool>> &faces,
+                        const CellIterator                              &cell,
+                        FEFaceValues<dim>                               &ffev,
+                        const StepContext                               &ctx,
+                        FullMatrix<double>                              &mass,
+                        FullMatrix<double>                              &laplace)
+    {
+      const auto         cs = ctx.coordinates;
+      const unsigned int np = p_local.size();
+      const double       h  = cell_h / fc.velocity_degree;
+      for (unsigned int q = 0; q < fev.n_quadrature_points; ++q)
+        {
+          const Point<dim> &X = fev.quadrature_point(q);
+          const PointFields<double> f =
+            evaluate_fluid(fev, component, x, q, false);
+          const ALEGeometry<double> g = ale_geometry(f.grad_u, f.u[0], X[0], cs);
+          const double w   = fev.JxW(q) * geometric_weight(X, cs) * g.J;
+          const double rho = fc.density(f.phi);
+          const double mu  = fc.viscosity(f.phi);
+          const double nu_eff =
+            mu + fc.grad_div * (mu + rho * f.v.norm() * h);
+          for (unsigned int a = 0; a < np; ++a)
+            {
+              const Tensor<1, dim> ga =
+                FluidKernels::spatial_gradient(g.Finv,
+                                               fev.shape_grad(p_local[a], q));
+              const double Na = fev.shape_value(p_local[a], q);
+              for (unsigned int b = 0; b < np; ++b)
+                {
+                  const Tensor<1, dim> gb = FluidKernels::spatial_gradient(
+                    g.Finv, fev.shape_grad(p_local[b], q));
+                  mass(a, b) += w * Na * fev.shape_value(p_local[b], q) / nu_eff;
+                  laplace(a, b) += w * (ga * gb) / rho;
+                }
+            }
+        }
+      for (const auto &[f, open] : faces)
+        if (open)
+          {
+            ffev.reinit(cell, f);
+            for (unsigned int q = 0; q < ffev.n_quadrature_points; ++q)
+              {
+                const PointFields<double> fq =
+                  evaluate_fluid(ffev, component, x, q, false);
+                const double w =
+                  ffev.JxW(q) * geometric_weight(ffev.quadrature_point(q), cs);
+                const double penalty = 10. / (fc.density(fq.phi) * cell_h);
+                for (unsigned int a = 0; a < np; ++a)
+                  for (unsigned int b = 0; b < np; ++b)
+                    laplace(a, b) += w * penalty *
+                                     ffev.shape_value(p_local[a], q) *
+                                     ffev.shape_value(p_local[b], q);
+              }
+          }
+    }
+
+    /** The fluid data of a step; @p epsilon, @p gamma and @p coarse_h are
+     * set by the simulator (interface thickness, mobility, coarse edge). */
+    FluidContext
+    make_fluid_context(const Parameters::All &prm,
+                       const double           dt,
+                       const double           epsilon,
+                       const double           gamma,
+                       const double           coarse_h)
+    {
+    const auto  &f = prm.fluid;
+    FluidContext c;
+    c.rho_l           = f.liquid_density;
+    c.rho_g           = f.gas_density;
+    c.mu_l            = f.liquid_viscosity;
+    c.mu_g            = f.gas_viscosity;
+    c.sigma           = f.surface_tension;
+    c.epsilon         = epsilon;
+    c.gamma           = gamma;
+    c.delta           = 1e-3 / epsilon;
+    c.supg            = f.supg;
+    c.grad_div        = f.grad_div;
+    c.backflow        = f.backflow;
+    c.p_open          = prm.boundary_conditions.open_pressure;
+    c.phi_inflow      = f.inflow_phase_field;
+    c.mesh_rows       = f.mesh_motion == "harmonic";
+    c.coarse_h        = coarse_h;
+    c.mesh_scale      = f.liquid_density / dt * coarse_h *
+                   coarse_h;
+    c.velocity_degree = prm.finite_elements.velocity_degree;
+    return c;
+  }
+
+
+
     StepContext
     make_context(const Parameters::All &prm, const double dt)
     {
@@ -247,7 +722,6 @@ namespace impinge
       c.c_p               = prm.solid.p_wave_speed();
       c.c_s               = prm.solid.s_wave_speed();
       c.gravity           = prm.physics.gravity;
-      c.trivial_row_scale = prm.solid.density / dt;
       return c;
     }
 
@@ -292,11 +766,19 @@ namespace impinge
                          with_matrix ? "assembly (Jacobian)" :
                                        "assembly (residual)");
     const StepContext  ctx = make_context(prm, dt);
+    const FluidContext fc  = make_fluid_context(
+      prm, dt, interface_thickness, mobility, coarse_cell_edge);
     const auto        &bc  = prm.boundary_conditions;
+    const bool         pressure_matrices = with_matrix && has_fluid;
 
     if (with_matrix)
       system_matrix = 0.;
     system_rhs = 0.;
+    if (pressure_matrices)
+      {
+        pressure_mass    = 0.;
+        pressure_laplace = 0.;
+      }
 
     const QGauss<dim>     quadrature(fe.degree + 1);
     const QGauss<dim - 1> face_quadrature(fe.degree + 1);
@@ -305,6 +787,13 @@ namespace impinge
                       quadrature,
                       update_values | update_gradients |
                         update_quadrature_points | update_JxW_values);
+    FEValues<dim>         fluid_fev(mapping,
+                            fe,
+                            quadrature,
+                            update_values | update_gradients |
+                              (prm.fluid.supg ? update_hessians :
+                                                update_default) |
+                              update_quadrature_points | update_JxW_values);
     FEFaceValues<dim>     ffev(mapping,
                            fe,
                            face_quadrature,
@@ -316,6 +805,16 @@ namespace impinge
     std::vector<unsigned int> component(n);
     for (unsigned int i = 0; i < n; ++i)
       component[i] = fe.system_to_component_index(i).first;
+
+    // The pressure shape functions of a cell, for the Schur complement
+    // matrices of the preconditioner.
+    std::vector<unsigned int> p_local;
+    for (unsigned int i = 0; i < n; ++i)
+      if (component[i] == Layout::pressure)
+        p_local.push_back(i);
+    const unsigned int                   np = p_local.size();
+    FullMatrix<double>                   cell_mass(np, np), cell_laplace(np, np);
+    std::vector<types::global_dof_index> p_dofs(np);
 
     std::vector<types::global_dof_index> local_dofs(n);
     std::vector<double>                  x(n), x_old(n);
@@ -329,7 +828,9 @@ namespace impinge
       {
         if (!cell->is_locally_owned())
           continue;
-        fev.reinit(cell);
+        const bool solid = Geometry::is_solid(cell);
+        FEValues<dim> &cv = solid ? fev : fluid_fev;
+        cv.reinit(cell);
         cell->get_dof_indices(local_dofs);
         for (unsigned int i = 0; i < n; ++i)
           {
@@ -337,31 +838,43 @@ namespace impinge
             x_old[i] = old(local_dofs[i]);
           }
         weighted_values(body_force.get(),
-                        fev.get_quadrature_points(),
+                        cv.get_quadrature_points(),
                         current_time,
                         current_time + dt,
-                        ctx.theta,
+                        solid ? ctx.theta : 1.,
                         body);
 
-        // Boundary faces of this cell that carry a Neumann-type condition.
-        const auto faces = loaded_faces(cell, bc);
+        // Boundary faces of this cell that carry boundary terms.
+        const auto faces =
+          solid ? loaded_faces(cell, bc) : fluid_faces(cell, bc);
+        const double cell_h = cell->minimum_vertex_distance();
 
         // The residual of the cell and its boundary faces, for any number
         // type: double for residual-only passes, AD numbers for the Jacobian.
         const auto cell_residual = [&](const auto &xs, auto &Rs) {
-          solid_cell_residual(fev, component, xs, x_old, body, ctx, Rs);
-          for (const auto &[f, absorbing] : faces)
+          if (solid)
+            solid_cell_residual(fev, component, xs, x_old, body, ctx, Rs);
+          else
+            fluid_cell_residual(
+              fluid_fev, component, xs, x_old, body, ctx, fc, cell_h, Rs);
+          for (const auto &[f, flag] : faces)
             {
               ffev.reinit(cell, f);
-              if (!absorbing)
-                weighted_values(traction.get(),
-                                ffev.get_quadrature_points(),
-                                current_time,
-                                current_time + dt,
-                                ctx.theta,
-                                face_traction);
-              solid_face_residual(
-                ffev, component, xs, x_old, face_traction, absorbing, ctx, Rs);
+              if (!solid)
+                fluid_face_residual(
+                  ffev, component, xs, x_old, flag, ctx, fc, Rs);
+              else
+                {
+                  if (!flag)
+                    weighted_values(traction.get(),
+                                    ffev.get_quadrature_points(),
+                                    current_time,
+                                    current_time + dt,
+                                    ctx.theta,
+                                    face_traction);
+                  solid_face_residual(
+                    ffev, component, xs, x_old, face_traction, flag, ctx, Rs);
+                }
             }
         };
 
@@ -394,6 +907,25 @@ namespace impinge
               linearize(ADNumber());
             cm.distribute_local_to_global(
               cell_matrix, cell_rhs, local_dofs, system_matrix, system_rhs);
+            if (pressure_matrices)
+              {
+                for (unsigned int a = 0; a < np; ++a)
+                  p_dofs[a] = local_dofs[p_local[a]] -
+                              owned_partitioning[Layout::velocity_block].size() -
+                              owned_partitioning[Layout::displacement_block]
+                                .size();
+                cell_mass    = 0.;
+                cell_laplace = 0.;
+                if (!solid)
+                  schur_cell_matrices(
+                    fluid_fev, p_local, x, component, fc, cell_h, faces,
+                    cell, ffev, ctx, cell_mass, cell_laplace);
+                pressure_constraints.distribute_local_to_global(cell_mass,
+                                                                p_dofs,
+                                                                pressure_mass);
+                pressure_constraints.distribute_local_to_global(
+                  cell_laplace, p_dofs, pressure_laplace);
+              }
           }
         else
           {
@@ -408,6 +940,11 @@ namespace impinge
 
     if (with_matrix)
       system_matrix.compress(VectorOperation::add);
+    if (pressure_matrices)
+      {
+        pressure_mass.compress(VectorOperation::add);
+        pressure_laplace.compress(VectorOperation::add);
+      }
     system_rhs.compress(VectorOperation::add);
     return system_rhs.l2_norm();
   }
@@ -441,7 +978,7 @@ namespace impinge
 
     double ext = 0., abs = 0.;
     for (const auto &cell : dofs.active_cell_iterators())
-      if (cell->is_locally_owned())
+      if (cell->is_locally_owned() && Geometry::is_solid(cell))
         {
           fev.reinit(cell);
           fev[velocity].get_function_values(current, v_new);

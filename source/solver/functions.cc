@@ -2,7 +2,10 @@
 
 #include <deal.II/lac/vector.h>
 
+#include <impinge/physics/fluid_kernels.h>
 #include <impinge/solver/functions.h>
+
+#include <cmath>
 
 namespace impinge
 {
@@ -97,5 +100,85 @@ namespace impinge
   FieldIncrementFunction::value(const Point<dim> &p, const unsigned int c) const
   {
     return at_new.value(p, c) - at_old.value(p, c);
+  }
+
+
+  InitialFluidFunction::InitialFluidFunction(const Parameters::All &prm,
+                                             const double           epsilon)
+    : Function<dim>(Layout::n_components)
+    , prm(prm)
+    , epsilon(epsilon)
+    , displacement(prm.initial_conditions.displacement)
+    , velocity(prm.initial_conditions.velocity)
+    , phase_field(1)
+  {
+    std::map<std::string, double> constants = {{"pi", numbers::PI},
+                                               {"Pi", numbers::PI}};
+    for (const auto &s : Utilities::split_string_list(
+           prm.initial_conditions.phase_field_constants, ','))
+      {
+        const auto kv    = Utilities::split_string_list(s, '=');
+        constants[kv[0]] = Utilities::string_to_double(kv[1]);
+      }
+    phase_field.initialize("x,y", prm.initial_conditions.phase_field, constants);
+  }
+
+  Tensor<1, dim>
+  InitialFluidFunction::drop_velocity(const Point<dim> &x) const
+  {
+    const auto          &ic = prm.initial_conditions;
+    const double         R  = ic.drop_radius;
+    const Tensor<1, dim> U  = ic.drop_velocity;
+    const Tensor<1, dim> d  = x - ic.drop_center;
+    if (d.norm() <= R)
+      return U;
+    const bool axi =
+      prm.geometry.coordinate_system == CoordinateSystem::axisymmetric;
+    // Dipole of a sphere (3-D) or a circle (2-D) moving with U:
+    // phi = -R^3/2 U.d/|d|^3, resp. -R^2 U.d/|d|^2, velocity = grad phi.
+    const auto dipole = [&](const Tensor<1, dim> &d, const Tensor<1, dim> &U) {
+      const double rr = d.norm();
+      if (axi)
+        return Tensor<1, dim>(-0.5 * std::pow(R, 3) *
+                              (U / std::pow(rr, 3) -
+                               3. * (U * d) * d / std::pow(rr, 5)));
+      return Tensor<1, dim>(-R * R *
+                            (U / (rr * rr) - 2. * (U * d) * d / std::pow(rr, 4)));
+    };
+    Tensor<1, dim> v = dipole(d, U);
+    if (ic.wall_image)
+      {
+        Point<dim>     c_image = ic.drop_center;
+        Tensor<1, dim> U_image = U;
+        c_image[1] *= -1.;
+        U_image[1] *= -1.;
+        v += dipole(x - c_image, U_image);
+      }
+    return v;
+  }
+
+  double
+  InitialFluidFunction::value(const Point<dim> &p, const unsigned int c) const
+  {
+    const auto &ic   = prm.initial_conditions;
+    const bool  drop = ic.drop_radius > 0.;
+    if (c >= Layout::velocity && c < Layout::velocity + dim)
+      return drop ? drop_velocity(p)[c - Layout::velocity] :
+                    velocity.value(p, c - Layout::velocity);
+    if (c >= Layout::displacement && c < Layout::displacement + dim)
+      return displacement.value(p, c - Layout::displacement);
+    if (c == Layout::phase_field)
+      return drop ? FluidKernels::interface_profile(
+                      (p - ic.drop_center).norm() - ic.drop_radius, epsilon) :
+                    phase_field.value(p);
+    return 0.;
+  }
+
+  void
+  InitialFluidFunction::vector_value(const Point<dim> &p,
+                                     Vector<double>   &values) const
+  {
+    for (unsigned int c = 0; c < Layout::n_components; ++c)
+      values[c] = value(p, c);
   }
 } // namespace impinge

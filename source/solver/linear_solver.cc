@@ -29,12 +29,17 @@ namespace impinge
     const bool                            quasi_static,
     const Parameters::LinearSolver       &parameters,
     const Epetra_MultiVector             &rigid_body_modes,
-    const std::vector<std::vector<bool>> &constant_modes)
+    const std::vector<std::vector<bool>> &constant_modes,
+    const TrilinosWrappers::SparseMatrix *pressure_mass,
+    const TrilinosWrappers::SparseMatrix *pressure_laplace,
+    const double                          dt)
     : J(J)
     , quasi_static(quasi_static)
     , parameters(parameters)
     , rigid_body_modes(rigid_body_modes)
     , constant_modes(constant_modes)
+    , fluid(pressure_mass != nullptr)
+    , dt(dt)
   {
     using namespace Layout;
     const auto &Avv = J.block(velocity_block, velocity_block);
@@ -68,11 +73,35 @@ namespace impinge
       {
         auxiliary.copy_from(Auu);
         auxiliary.add(theta_dt, Avu);
-        build_amg(amg_first, Avv, false);
+        // Convection makes the fluid's velocity block nonsymmetric.
+        use_ilu_v =
+          fluid && parameters.fluid_velocity_preconditioner == "ilu";
+        if (use_ilu_v)
+          ilu_v.initialize(Avv);
+        else
+          build_amg(amg_first, Avv, false, !fluid);
         build_amg(amg_second, auxiliary, true);
       }
-    jacobi_p.initialize(J.block(pressure_block, pressure_block));
-    jacobi_phi.initialize(J.block(phase_field_block, phase_field_block));
+    if (fluid)
+      {
+        jacobi_p.initialize(*pressure_mass);
+        TrilinosWrappers::PreconditionAMG::AdditionalData data;
+        data.elliptic              = true;
+        data.smoother_sweeps       = parameters.amg_smoother_sweeps;
+        data.aggregation_threshold = parameters.amg_threshold;
+        amg_laplace.initialize(*pressure_laplace, data);
+        ilu_phi.initialize(J.block(phase_field_block, phase_field_block));
+        tmp_v.reinit(Avv.locally_owned_range_indices(),
+                     J.get_mpi_communicator());
+        tmp_p.reinit(J.block(pressure_block, pressure_block)
+                       .locally_owned_range_indices(),
+                     J.get_mpi_communicator());
+      }
+    else
+      {
+        jacobi_p.initialize(J.block(pressure_block, pressure_block));
+        jacobi_phi.initialize(J.block(phase_field_block, phase_field_block));
+      }
     tmp.reinit(J.block(displacement_block, displacement_block)
                  .locally_owned_range_indices(),
                J.get_mpi_communicator());
@@ -81,10 +110,11 @@ namespace impinge
   void
   BlockPreconditioner::build_amg(TrilinosWrappers::PreconditionAMG    &amg,
                                  const TrilinosWrappers::SparseMatrix &A,
-                                 const bool with_rigid_body_modes) const
+                                 const bool with_rigid_body_modes,
+                                 const bool elliptic) const
   {
     TrilinosWrappers::PreconditionAMG::AdditionalData data;
-    data.elliptic              = true;
+    data.elliptic              = elliptic;
     data.higher_order_elements = true;
     data.smoother_sweeps       = parameters.amg_smoother_sweeps;
     data.aggregation_threshold = parameters.amg_threshold;
@@ -117,7 +147,7 @@ namespace impinge
         amg_second.vmult(dst.block(velocity_block), tmp);
         dst.block(velocity_block) *= -1.;
       }
-    else
+    else if (!fluid)
       {
         amg_first.vmult(dst.block(velocity_block), src.block(velocity_block));
         J.block(displacement_block, velocity_block)
@@ -125,9 +155,36 @@ namespace impinge
         tmp.sadd(-1., src.block(displacement_block)); // r_u - A_uv y_v
         amg_second.vmult(dst.block(displacement_block), tmp);
       }
-    jacobi_p.vmult(dst.block(pressure_block), src.block(pressure_block));
-    jacobi_phi.vmult(dst.block(phase_field_block),
-                     src.block(phase_field_block));
+    if (!fluid)
+      {
+        jacobi_p.vmult(dst.block(pressure_block), src.block(pressure_block));
+        jacobi_phi.vmult(dst.block(phase_field_block),
+                         src.block(phase_field_block));
+        return;
+      }
+
+    // phi, then p with S^{-1} = M^{-1} + L^{-1}/dt (the sign makes the
+    // block triangle [[A, B^T], [0, -S]]), then v, then u.
+    auto &y_phi = dst.block(phase_field_block);
+    auto &y_p   = dst.block(pressure_block);
+    auto &y_v   = dst.block(velocity_block);
+    ilu_phi.vmult(y_phi, src.block(phase_field_block));
+    jacobi_p.vmult(y_p, src.block(pressure_block));
+    amg_laplace.vmult(tmp_p, src.block(pressure_block));
+    y_p.add(1. / dt, tmp_p);
+    y_p *= -1.;
+
+    J.block(velocity_block, pressure_block).vmult(tmp_v, y_p);
+    J.block(velocity_block, phase_field_block).vmult_add(tmp_v, y_phi);
+    tmp_v.sadd(-1., src.block(velocity_block)); // r_v - B^T y_p - A_vphi y_phi
+    if (use_ilu_v)
+      ilu_v.vmult(y_v, tmp_v);
+    else
+      amg_first.vmult(y_v, tmp_v);
+
+    J.block(displacement_block, velocity_block).vmult(tmp, y_v);
+    tmp.sadd(-1., src.block(displacement_block));
+    amg_second.vmult(dst.block(displacement_block), tmp);
   }
 
 
@@ -186,8 +243,12 @@ namespace impinge
     // the pivoting of the direct solvers keeps their fill-reducing ordering.
     // The v and u blocks have the same size and owners, so the swap stays on
     // each rank.
+    // With fluid cells the velocity rows hold the velocity diagonal, so the
+    // rows stay where they are.
     const types::global_dof_index n_v =
       owned_partitioning[Layout::velocity_block].size();
+    if (has_fluid && block < Layout::pressure_block)
+      return block == Layout::velocity_block ? row : row + n_v;
     if (block == Layout::velocity_block)
       return row + n_v;
     if (block == Layout::displacement_block)
@@ -335,13 +396,16 @@ namespace impinge
         if (!rigid_body_modes)
           setup_null_space();
         preconditioner.reset();
-        preconditioner =
-          std::make_unique<BlockPreconditioner>(system_matrix,
-                                                theta * dt,
-                                                prm.time_stepping.quasi_static,
-                                                ls,
-                                                *rigid_body_modes,
-                                                constant_modes);
+        preconditioner = std::make_unique<BlockPreconditioner>(
+          system_matrix,
+          theta * dt,
+          prm.time_stepping.quasi_static,
+          ls,
+          *rigid_body_modes,
+          constant_modes,
+          has_fluid ? &pressure_mass : nullptr,
+          has_fluid ? &pressure_laplace : nullptr,
+          dt);
         preconditioner_is_current = true;
       }
 

@@ -3,8 +3,13 @@
 #include <deal.II/distributed/grid_refinement.h>
 #include <deal.II/distributed/solution_transfer.h>
 
+#include <deal.II/fe/fe_values.h>
+
 #include <deal.II/numerics/error_estimator.h>
 
+#include <algorithm>
+
+#include <impinge/geometry/mesh.h>
 #include <impinge/solver/block_preconditioner.h>
 #include <impinge/solver/simulator.h>
 
@@ -64,23 +69,99 @@ namespace impinge
   }
 
   void
+  Simulator::flag_interface_cells(const bool coarsen_elsewhere)
+  {
+    const auto       &rp = prm.refinement;
+    const QGauss<dim> quadrature(fe.degree + 1);
+    FEValues<dim>     fev(mapping, fe, quadrature, update_values);
+    const FEValuesExtractors::Scalar phase(Layout::phase_field);
+    std::vector<double>              phi(quadrature.size());
+
+    // Cells whose phi crosses the band, on owned and ghost cells.
+    std::vector<char> marked(triangulation.n_active_cells(), 0);
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (!cell->is_artificial() && !Geometry::is_solid(cell))
+        {
+          fev.reinit(cell);
+          fev[phase].get_function_values(current, phi);
+          const auto [lo, hi] = std::minmax_element(phi.begin(), phi.end());
+          if (*hi >= rp.interface_band && *lo <= 1. - rp.interface_band)
+            marked[cell->active_cell_index()] = 1;
+        }
+    // Grow by layers of cells that share a vertex.
+    for (unsigned int layer = 0; layer < rp.interface_layers; ++layer)
+      {
+        std::vector<char> vertex_marked(triangulation.n_vertices(), 0);
+        for (const auto &cell : triangulation.active_cell_iterators())
+          if (!cell->is_artificial() && marked[cell->active_cell_index()])
+            for (const auto v : cell->vertex_indices())
+              vertex_marked[cell->vertex_index(v)] = 1;
+        for (const auto &cell : triangulation.active_cell_iterators())
+          if (!cell->is_artificial() && !Geometry::is_solid(cell))
+            for (const auto v : cell->vertex_indices())
+              if (vertex_marked[cell->vertex_index(v)])
+                marked[cell->active_cell_index()] = 1;
+      }
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned() && !Geometry::is_solid(cell))
+        {
+          const unsigned int level = cell->level();
+          cell->clear_refine_flag();
+          cell->clear_coarsen_flag();
+          if (marked[cell->active_cell_index()])
+            {
+              if (level < rp.max_level)
+                cell->set_refine_flag();
+            }
+          else if (coarsen_elsewhere && level > rp.min_level)
+            cell->set_coarsen_flag();
+        }
+  }
+
+  void
+  Simulator::refine_initial_interface()
+  {
+    const auto &rp = prm.refinement;
+    for (unsigned int pass = rp.initial_global_refinements;
+         pass < rp.max_level;
+         ++pass)
+      {
+        setup_dofs();
+        apply_initial_conditions();
+        flag_interface_cells(false);
+        flag_regions(triangulation, rp.regions);
+        for (const auto &cell : triangulation.active_cell_iterators())
+          if (cell->is_locally_owned() &&
+              static_cast<unsigned int>(cell->level()) >= rp.max_level)
+            cell->clear_refine_flag();
+        triangulation.execute_coarsening_and_refinement();
+      }
+  }
+
+  void
   Simulator::adapt_mesh()
   {
     TimerOutput::Scope t(timer, "refinement");
     const auto        &rp = prm.refinement;
 
-    Vector<float>                    indicator(triangulation.n_active_cells());
-    const FEValuesExtractors::Vector field(
-      rp.kelly_field == "velocity" ? Layout::velocity : Layout::displacement);
-    KellyErrorEstimator<dim>::estimate(mapping,
-                                       dofs,
-                                       QGauss<dim - 1>(fe.degree + 1),
-                                       {},
-                                       current,
-                                       indicator,
-                                       fe.component_mask(field));
-    parallel::distributed::GridRefinement::refine_and_coarsen_fixed_number(
-      triangulation, indicator, rp.refine_fraction, rp.coarsen_fraction);
+    if (has_solid || !rp.interface_refinement)
+      {
+        Vector<float> indicator(triangulation.n_active_cells());
+        const FEValuesExtractors::Vector field(rp.kelly_field == "velocity" ?
+                                                 Layout::velocity :
+                                                 Layout::displacement);
+        KellyErrorEstimator<dim>::estimate(mapping,
+                                           dofs,
+                                           QGauss<dim - 1>(fe.degree + 1),
+                                           {},
+                                           current,
+                                           indicator,
+                                           fe.component_mask(field));
+        parallel::distributed::GridRefinement::refine_and_coarsen_fixed_number(
+          triangulation, indicator, rp.refine_fraction, rp.coarsen_fraction);
+      }
+    if (rp.interface_refinement && has_fluid)
+      flag_interface_cells(true);
     flag_regions(triangulation, rp.regions);
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned())

@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace impinge
 {
@@ -65,13 +66,24 @@ namespace impinge
     TimerOutput::Scope t(timer, "setup");
 
     Geometry::create_coarse_mesh(prm.geometry, triangulation);
+    // The coarse mesh is the same on every rank.
+    coarse_cell_edge = std::numeric_limits<double>::max();
     for (const auto &cell : triangulation.active_cell_iterators())
-      if (!Geometry::is_solid(cell))
-        throw ExcInvalidInput(
-          "The mesh holds fluid cells (material id 0), but this version of "
-          "impinge solves the solid only: set <Geometry/Fluid region = "
-          "false> in '" +
-          prm.input_file + "'.");
+      {
+        (Geometry::is_solid(cell) ? has_solid : has_fluid) = true;
+        coarse_cell_edge =
+          std::min(coarse_cell_edge, cell->minimum_vertex_distance());
+      }
+    const auto &fp      = prm.fluid;
+    interface_thickness = fp.interface_thickness > 0. ?
+                            fp.interface_thickness :
+                            fp.interface_thickness_factor * coarse_cell_edge /
+                              std::pow(2., prm.refinement.max_level);
+    mobility = fp.mobility > 0. ?
+                 fp.mobility :
+                 fp.mobility_factor *
+                   std::max(prm.physics.reference_velocity,
+                            prm.initial_conditions.drop_velocity.norm());
     triangulation.refine_global(prm.refinement.initial_global_refinements);
     refine_regions();
 
@@ -81,8 +93,13 @@ namespace impinge
       prm.boundary_conditions.displacement_function,
       prm.boundary_conditions.velocity_function);
 
+    if (has_fluid && prm.refinement.interface_refinement)
+      refine_initial_interface();
     setup_dofs();
     apply_initial_conditions();
+    if (has_fluid && prm.initial_conditions.project_velocity &&
+        !prm.fluid.prescribed_velocity)
+      project_initial_velocity();
     open_output();
     is_set_up = true;
   }
@@ -126,6 +143,13 @@ namespace impinge
                                       mpi_communicator));
     sp.compress();
     system_matrix.reinit(sp);
+    if (has_fluid)
+      {
+        const auto &App =
+          system_matrix.block(Layout::pressure_block, Layout::pressure_block);
+        pressure_mass.copy_from(App);
+        pressure_laplace.copy_from(App);
+      }
 
     system_rhs.reinit(owned_partitioning, mpi_communicator);
     owned_work.reinit(owned_partitioning, mpi_communicator);
@@ -227,8 +251,157 @@ namespace impinge
             mapping, dofs, id, zero, *c, ComponentMask(mask));
       }
 
+    // The mesh is held at open boundaries when it moves harmonically.
+    if (prm.fluid.mesh_motion == "harmonic")
+      for (const auto id : bc.open)
+        for (AffineConstraints<double> *c : all)
+          VectorTools::interpolate_boundary_values(
+            mapping, dofs, id, zero, *c, fe.component_mask(displacement));
+
+    make_region_constraints(t, t_old);
     for (AffineConstraints<double> *c : all)
       c->close();
+    make_pressure_constraints();
+  }
+
+  void
+  Simulator::make_region_constraints(const double t, const double t_old)
+  {
+    // Which cells each locally relevant DoF touches. A DoF of a locally
+    // owned cell sees all its cells among the owned and ghost cells, so only
+    // those DoFs are constrained here.
+    const unsigned int n_local = locally_relevant.n_elements();
+    std::vector<char>  on_fluid(n_local, 0), on_solid(n_local, 0),
+      on_owned(n_local, 0);
+    const unsigned int                   n = fe.n_dofs_per_cell();
+    std::vector<types::global_dof_index> local_dofs(n);
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (!cell->is_artificial())
+        {
+          cell->get_dof_indices(local_dofs);
+          const bool solid = Geometry::is_solid(cell);
+          for (const auto i : local_dofs)
+            {
+              const auto k = locally_relevant.index_within_set(i);
+              (solid ? on_solid : on_fluid)[k] = 1;
+              if (cell->is_locally_owned())
+                on_owned[k] = 1;
+            }
+        }
+
+    const auto &fp              = prm.fluid;
+    const bool  mesh_fixed      = fp.mesh_motion == "none";
+    const bool  mesh_prescribed = fp.mesh_motion == "prescribed";
+    ParsedVectorFunction mesh_new(fp.mesh_displacement),
+      mesh_old(fp.mesh_displacement);
+    ParsedVectorFunction velocity_new(prm.initial_conditions.velocity),
+      velocity_old(prm.initial_conditions.velocity);
+    mesh_new.set_time(t);
+    mesh_old.set_time(t_old);
+    velocity_new.set_time(t);
+    velocity_old.set_time(t_old);
+
+    const std::vector<Point<dim>> &unit_points = fe.get_unit_support_points();
+    std::vector<char>              done(n_local, 0);
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(local_dofs);
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              const auto idx = local_dofs[i];
+              const auto k   = locally_relevant.index_within_set(idx);
+              if (done[k] || !on_owned[k] || constraints.is_constrained(idx))
+                continue;
+              done[k]              = 1;
+              const unsigned int c = fe.system_to_component_index(i).first;
+              const bool fluid_only = on_fluid[k] && !on_solid[k];
+
+              // value at t, value at t_old; nan: not constrained.
+              double value = std::numeric_limits<double>::quiet_NaN();
+              double previous = 0.;
+              if (c >= Layout::pressure && !on_fluid[k])
+                value = 0.;
+              else if (c == Layout::pressure && fp.prescribed_velocity &&
+                       fluid_only)
+                value = 0.;
+              else if (c >= Layout::displacement && c < Layout::pressure &&
+                       fluid_only && (mesh_fixed || mesh_prescribed))
+                {
+                  value = 0.;
+                  if (mesh_prescribed)
+                    {
+                      const Point<dim> x = mapping.transform_unit_to_real_cell(
+                        cell, unit_points[i]);
+                      value    = mesh_new.value(x, c - Layout::displacement);
+                      previous = mesh_old.value(x, c - Layout::displacement);
+                    }
+                }
+              else if (c < Layout::displacement && fp.prescribed_velocity &&
+                       fluid_only)
+                {
+                  const Point<dim> x =
+                    mapping.transform_unit_to_real_cell(cell, unit_points[i]);
+                  value    = velocity_new.value(x, c - Layout::velocity);
+                  previous = velocity_old.value(x, c - Layout::velocity);
+                }
+              if (std::isnan(value))
+                continue;
+              constraints.add_line(idx);
+              constraints.set_inhomogeneity(idx, value);
+              newton_constraints.add_line(idx);
+              increment_constraints.add_line(idx);
+              increment_constraints.set_inhomogeneity(idx, value - previous);
+            }
+        }
+
+    // A closed fluid domain (no open boundary) fixes the pressure level at
+    // one DoF: the fluid pressure DoF with the smallest index on any rank.
+    if (has_fluid && prm.boundary_conditions.open.empty() &&
+        !fp.prescribed_velocity)
+      {
+        types::global_dof_index candidate =
+          std::numeric_limits<types::global_dof_index>::max();
+        for (const auto &cell : dofs.active_cell_iterators())
+          if (cell->is_locally_owned() && !Geometry::is_solid(cell))
+            {
+              cell->get_dof_indices(local_dofs);
+              for (unsigned int i = 0; i < n; ++i)
+                if (fe.system_to_component_index(i).first ==
+                      Layout::pressure &&
+                    !constraints.is_constrained(local_dofs[i]))
+                  candidate = std::min(candidate, local_dofs[i]);
+            }
+        candidate = Utilities::MPI::min(candidate, mpi_communicator);
+        if (locally_relevant.is_element(candidate) &&
+            !constraints.is_constrained(candidate))
+          for (AffineConstraints<double> *c :
+               {&constraints, &newton_constraints, &increment_constraints})
+            c->add_line(candidate);
+      }
+  }
+
+  void
+  Simulator::make_pressure_constraints()
+  {
+    using namespace Layout;
+    const types::global_dof_index offset =
+      owned_partitioning[velocity_block].size() +
+      owned_partitioning[displacement_block].size();
+    const types::global_dof_index end =
+      offset + owned_partitioning[pressure_block].size();
+    pressure_constraints.clear();
+    pressure_constraints.reinit(relevant_partitioning[pressure_block]);
+    for (const auto &line : newton_constraints.get_lines())
+      if (line.index >= offset && line.index < end)
+        {
+          pressure_constraints.add_line(line.index - offset);
+          for (const auto &[j, weight] : line.entries)
+            pressure_constraints.add_entry(line.index - offset,
+                                           j - offset,
+                                           weight);
+        }
+    pressure_constraints.close();
   }
 
   void
@@ -237,15 +410,47 @@ namespace impinge
     FieldFunction initial(prm.initial_conditions.displacement,
                           prm.initial_conditions.velocity);
     initial.set_time(0.);
-    VectorTools::interpolate(mapping, dofs, initial, owned_work);
+    const InitialFluidFunction initial_fluid(prm, interface_thickness);
+    const std::map<types::material_id, const Function<dim> *> functions = {
+      {MaterialId::solid, &initial}, {MaterialId::fluid, &initial_fluid}};
+    owned_work = 0.;
+    VectorTools::interpolate_based_on_material_id(mapping,
+                                                  dofs,
+                                                  functions,
+                                                  owned_work);
     constraints.distribute(owned_work);
     current = owned_work;
     old     = owned_work;
 
     const StepQuantities q = compute_step_quantities();
     stats.initial_energy   = q.kinetic_energy + q.elastic_energy;
+    stats.initial_liquid_volume = q.liquid_volume;
     stats.max_energy       = stats.initial_energy;
     stats.last             = q;
+  }
+
+  void
+  Simulator::project_initial_velocity()
+  {
+    // One step so short that the inertia rho (v - v_0)/dt dominates every
+    // other term: its solution is the density-weighted discrete projection
+    // of v_0 onto divergence-free fields that satisfy the boundary
+    // conditions. Time, pressure and the Newton reference stay as they were.
+    const double dt = 1e-8 * prm.time_stepping.time_step;
+    AssertThrow(do_time_step(dt),
+                ExcMessage("The projection of the initial velocity onto "
+                           "divergence-free fields did not converge."));
+    current_time       = 0.;
+    reference_residual = 0.;
+    owned_work         = current;
+    owned_work.block(Layout::pressure_block) = 0.;
+    current = owned_work;
+    old     = owned_work;
+    const StepQuantities q      = compute_step_quantities();
+    stats.initial_liquid_volume = q.liquid_volume;
+    stats.last                  = q;
+    stats.first_step_residuals.clear();
+    stats.external_work = stats.absorbed_energy = 0.;
   }
 
   bool
@@ -355,6 +560,44 @@ namespace impinge
     return true;
   }
 
+  double
+  Simulator::fluid_time_step(const double dt_current)
+  {
+    const QGauss<dim>                quadrature(2);
+    FEValues<dim>                    fev(mapping,
+                      fe,
+                      quadrature,
+                      update_values);
+    const FEValuesExtractors::Vector velocity(Layout::velocity);
+    std::vector<Tensor<1, dim>>      v(quadrature.size());
+    double                           speed = 0., rate = 0.;
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->is_locally_owned() && !Geometry::is_solid(cell))
+        {
+          fev.reinit(cell);
+          fev[velocity].get_function_values(current, v);
+          double s = 0.;
+          for (const auto &vq : v)
+            s = std::max(s, vq.norm());
+          speed = std::max(speed, s);
+          rate  = std::max(rate, s / cell->minimum_vertex_distance());
+        }
+    speed           = Utilities::MPI::max(speed, mpi_communicator);
+    rate            = Utilities::MPI::max(rate, mpi_communicator);
+    max_fluid_speed = speed;
+    if (prm.fluid.mobility == 0.)
+      mobility = prm.fluid.mobility_factor *
+                 std::max(speed, prm.physics.reference_velocity);
+
+    const auto &ts = prm.time_stepping;
+    if (ts.cfl == 0.)
+      return dt_current;
+    double dt = rate > 0. ? ts.cfl / rate : ts.maximum_time_step;
+    // Grow by at most 20 % per step: Newton starts from the old state.
+    dt = std::min(dt, 1.2 * dt_current);
+    return std::max(ts.minimum_time_step, std::min(dt, ts.maximum_time_step));
+  }
+
   void
   Simulator::run()
   {
@@ -367,7 +610,11 @@ namespace impinge
     if (prm.output.step_interval > 0 || prm.output.time_interval > 0.)
       write_vtu();
 
-    double       dt                   = ts.time_step;
+    const bool   cfl_control = ts.cfl > 0. && has_fluid;
+    double       dt = cfl_control ? fluid_time_step(ts.maximum_time_step) :
+                                    ts.time_step;
+    if (has_fluid && !cfl_control)
+      fluid_time_step(dt);
     unsigned int successful_since_cut = 0;
     while (current_time < ts.end_time * (1. - 1e-12) &&
            step_number < ts.max_steps)
@@ -376,13 +623,18 @@ namespace impinge
         const double dt_step    = std::min(dt, ts.end_time - current_time);
         if (!do_time_step(dt_step))
           {
-            AssertThrow(dt_step > ts.time_step / 64.,
+            const double floor = cfl_control ?
+                                   std::max(ts.minimum_time_step,
+                                            ts.maximum_time_step / 1024.) :
+                                   ts.time_step / 64.;
+            AssertThrow(dt_step > floor,
                         ExcMessage(
                           "Newton did not converge at step " +
                           std::to_string(step_number + 1) +
                           " (t = " + std::to_string(current_time) +
-                          " s) even with dt cut to 1/64 of <Time "
-                          "stepping/Time step>. The earlier results in <" +
+                          " s) even with dt cut to " + std::to_string(floor) +
+                          " s (1/64 of <Time stepping/Time step>, or the "
+                          "CFL-controlled minimum). The earlier results in <" +
                           prm.output.directory + "> are complete."));
             dt                   = 0.5 * dt_step;
             successful_since_cut = 0;
@@ -391,10 +643,17 @@ namespace impinge
             continue;
           }
         ++step_number;
-        if (dt < ts.time_step && ++successful_since_cut >= 5)
+        if (cfl_control)
+          dt = fluid_time_step(dt_step);
+        else
           {
-            dt                   = std::min(2. * dt, ts.time_step);
-            successful_since_cut = 0;
+            if (has_fluid)
+              fluid_time_step(dt_step);
+            if (dt < ts.time_step && ++successful_since_cut >= 5)
+              {
+                dt                   = std::min(2. * dt, ts.time_step);
+                successful_since_cut = 0;
+              }
           }
 
         {
@@ -412,6 +671,34 @@ namespace impinge
             std::max(stats.max_von_mises, stats.last.max_von_mises);
           stats.max_displacement =
             std::max(stats.max_displacement, stats.last.max_displacement);
+          if (has_fluid)
+            {
+              const StepQuantities &l = stats.last;
+              if (stats.initial_liquid_volume > 0.)
+                stats.max_volume_drift = std::max(
+                  stats.max_volume_drift,
+                  std::abs(l.liquid_volume - stats.initial_liquid_volume) /
+                    stats.initial_liquid_volume);
+              stats.min_phi = std::min(stats.min_phi, l.min_phi);
+              stats.max_phi = std::max(stats.max_phi, l.max_phi);
+              if (l.max_wall_pressure > stats.max_wall_pressure)
+                {
+                  stats.max_wall_pressure         = l.max_wall_pressure;
+                  stats.time_of_max_wall_pressure = current_time;
+                }
+              if (stats.steps == 0)
+                stats.first_step_max_pressure = l.max_pressure;
+              if (l.phase_velocity_y > stats.max_rise_velocity)
+                {
+                  stats.max_rise_velocity         = l.phase_velocity_y;
+                  stats.time_of_max_rise_velocity = current_time;
+                }
+              if (l.circularity < stats.min_circularity)
+                {
+                  stats.min_circularity         = l.circularity;
+                  stats.time_of_min_circularity = current_time;
+                }
+            }
           ++stats.steps;
           stats.newton_iterations += newton_iterations;
           stats.linear_iterations += linear_iterations;
@@ -426,6 +713,10 @@ namespace impinge
                              current_time >= next_output_time * (1. - 1e-10);
         if (by_step || by_time)
           write_vtu();
+        const auto &pt = prm.output.profile_times;
+        while (next_profile < pt.size() &&
+               prm.t_star(current_time) >= pt[next_profile] - 1e-9)
+          write_profiles(pt[next_profile++]);
 
         if (prm.refinement.interval > 0 &&
             step_number % prm.refinement.interval == 0)

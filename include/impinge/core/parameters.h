@@ -29,6 +29,7 @@ namespace impinge
     {
       CoordinateSystem coordinate_system = CoordinateSystem::axisymmetric;
       double           width             = 2.0e-3; ///< r (or x) extent W [m]
+      double           inner_radius      = 0.;     ///< x of the left side [m]
       double           fluid_height      = 1.0e-3; ///< H_f [m]
       double           solid_height      = 2.5e-3; ///< H_s [m]
       bool             with_fluid        = true;
@@ -85,6 +86,61 @@ namespace impinge
       double                 reference_length = 250e-6; ///< R [m], for r*, t*
       double reference_velocity               = 100.;  ///< V0 [m/s], for t*, V*
       double reference_pressure               = 143e6; ///< p_wh [Pa], for p*
+      /** Time [s] at which t* = 0; negative: the drop's contact time
+       * gap / V0 (0 without a drop). */
+      double contact_time = -1.;
+
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** A vector-valued function of (x, y, t) read from the .prm. */
+    struct VectorFunction
+    {
+      std::string expression; ///< dim expressions separated by ';'
+      std::string constants;  ///< name=value, comma separated
+
+      static void
+      declare_parameters(dealii::ParameterHandler &prm,
+                         const std::string        &default_expression);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Subsection "Fluid": the two phases, surface tension, phase field and
+     * stabilisation (doc/fluid.md). phi = 1 is the liquid, phi = 0 the gas. */
+    struct Fluid
+    {
+      double liquid_density   = 998.2;    ///< rho_l [kg/m^3]
+      double liquid_viscosity = 1.003e-3; ///< mu_l [Pa s]
+      double gas_density      = 1.225;    ///< rho_g [kg/m^3]
+      double gas_viscosity    = 1.79e-5;  ///< mu_g [Pa s]
+      double surface_tension  = 0.0728;   ///< sigma [N/m]
+      /** epsilon of the phi profile 1/(1 + exp(d/epsilon)) [m]; 0: the
+       * factor below times the finest cell edge. */
+      double interface_thickness        = 0.;
+      double interface_thickness_factor = 0.5; ///< [-]
+      /** Velocity scale gamma of the interface regularisation [m/s]; 0:
+       * the factor below times the largest fluid speed of the last step
+       * (at least the reference velocity). */
+      double mobility        = 0.;
+      double mobility_factor = 1.; ///< [-]
+      bool   supg            = true;
+      double grad_div        = 0.;  ///< gamma_gd / (mu + rho |v| h) [-]
+      double backflow        = 1.;  ///< beta of the backflow term [-]
+      std::string mesh_motion = "none"; ///< none|prescribed|harmonic
+      VectorFunction mesh_displacement; ///< [m], mesh motion = prescribed
+      /** The fluid velocity is the <Initial conditions/Velocity> function at
+       * every time: only the phase field is solved (advection tests). */
+      bool   prescribed_velocity = false;
+      double inflow_phase_field  = 0.; ///< phi entering open/inflow faces [-]
+
+      double
+      density(double phi) const;
+      double
+      viscosity(double phi) const;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
@@ -101,6 +157,10 @@ namespace impinge
       double       end_time     = 1e-7; ///< [s]
       unsigned int max_steps    = 1000000;
       bool         quasi_static = false; ///< drop the inertia term
+      /** Target Courant number |v| dt / h of the fluid; 0: fixed dt. */
+      double cfl               = 0.;
+      double minimum_time_step = 0.; ///< [s], CFL control
+      double maximum_time_step = 0.; ///< [s], CFL control; 0: Time step
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
@@ -135,6 +195,8 @@ namespace impinge
       unsigned int gmres_restart       = 100;
       double       amg_threshold       = 0.02;
       unsigned int amg_smoother_sweeps = 4;
+      /** Inner solver on the velocity block when there is fluid. */
+      std::string fluid_velocity_preconditioner = "ilu"; ///< ilu|amg
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
@@ -159,23 +221,14 @@ namespace impinge
       double                        coarsen_fraction           = 0.05;
       unsigned int                  interval    = 0; ///< steps; 0: never
       std::string                   kelly_field = "displacement";
+      /** Cells holding phi in [band, 1 - band] go to the maximum level. */
+      bool         interface_refinement = false;
+      double       interface_band       = 0.01; ///< [-]
+      unsigned int interface_layers     = 2;    ///< cells around the band
       std::vector<RefinementRegion> regions;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
-      void
-      parse_parameters(dealii::ParameterHandler &prm);
-    };
-
-    /** A vector-valued function of (x, y, t) read from the .prm. */
-    struct VectorFunction
-    {
-      std::string expression; ///< dim expressions separated by ';'
-      std::string constants;  ///< name=value, comma separated
-
-      static void
-      declare_parameters(dealii::ParameterHandler &prm,
-                         const std::string        &default_expression);
       void
       parse_parameters(dealii::ParameterHandler &prm);
     };
@@ -188,6 +241,9 @@ namespace impinge
       std::set<dealii::types::boundary_id> absorbing;
       std::set<dealii::types::boundary_id> traction;
       std::set<dealii::types::boundary_id> prescribed;
+      /** Fluid open boundaries: traction -p_open n, backflow term. */
+      std::set<dealii::types::boundary_id> open;
+      double                               open_pressure = 0.; ///< [Pa]
       VectorFunction                       traction_function;     ///< [Pa]
       VectorFunction                       displacement_function; ///< [m]
       VectorFunction                       velocity_function;     ///< [m/s]
@@ -203,6 +259,19 @@ namespace impinge
     {
       VectorFunction displacement; ///< [m]
       VectorFunction velocity;     ///< [m/s]
+      std::string    phase_field = "0"; ///< phi(x, y), muparser
+      std::string    phase_field_constants;
+      /** A drop (sphere in axisymmetric, circle in planar) of this radius
+       * [m] replaces phi and the fluid velocity; 0: no drop. */
+      double             drop_radius = 0.;
+      dealii::Point<dim> drop_center;   ///< [m]
+      dealii::Tensor<1, dim> drop_velocity; ///< [m/s]
+      /** Mirror the potential flow at y = 0 so that the wall sees no
+       * normal velocity. */
+      bool wall_image = true;
+      /** Project the initial fluid velocity onto discretely
+       * divergence-free fields before the first step. */
+      bool project_velocity = true;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
@@ -218,6 +287,10 @@ namespace impinge
       double       time_interval = 0.; ///< write VTU every T [s]; 0: off
       std::string  summary_file;       ///< physics summary, or empty
       bool         progress = true;
+      /** t* values at which wall and axis profiles are written. */
+      std::vector<double> profile_times;
+      double profile_height = 0.; ///< y of the wall profile line [m]
+      dealii::types::boundary_id wall_id = BoundaryId::surface;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
@@ -232,6 +305,7 @@ namespace impinge
       Geometry           geometry;
       FiniteElements     finite_elements;
       Solid              solid;
+      Fluid              fluid;
       Physics            physics;
       TimeStepping       time_stepping;
       Newton             newton;
@@ -246,6 +320,12 @@ namespace impinge
       void
       parse_parameters(dealii::ParameterHandler &prm);
 
+      /** t* = (t - t_contact) V0 / R. */
+      double
+      t_star(double t) const;
+      /** The contact time t_contact [s]. */
+      double
+      contact_time() const;
       /** Declare, read @p file and parse it. Throws ExcInvalidInput with a
        * message naming the file and the entry on any error. */
       void

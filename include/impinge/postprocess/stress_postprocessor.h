@@ -34,6 +34,32 @@ namespace impinge
   private:
     const Parameters::All &prm;
   };
+
+  /**
+   * Fluid fields for DataOut: mixture density and viscosity from phi, and
+   * the vorticity dv_x/dy - dv_y/dx (the azimuthal component in
+   * axisymmetric), on the reference mesh.
+   */
+  class FluidPostprocessor : public dealii::DataPostprocessor<dim>
+  {
+  public:
+    FluidPostprocessor(const Parameters::All &parameters);
+
+    void
+    evaluate_vector_field(
+      const dealii::DataPostprocessorInputs::Vector<dim> &inputs,
+      std::vector<dealii::Vector<double>> &computed) const override;
+    std::vector<std::string>
+    get_names() const override;
+    std::vector<
+      dealii::DataComponentInterpretation::DataComponentInterpretation>
+    get_data_component_interpretation() const override;
+    dealii::UpdateFlags
+    get_needed_update_flags() const override;
+
+  private:
+    const Parameters::All &prm;
+  };
 } // namespace impinge
 
 #endif

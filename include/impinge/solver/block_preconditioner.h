@@ -10,6 +10,7 @@
 
 #include <memory>
 
+
 #include <Epetra_MultiVector.h>
 
 namespace impinge
@@ -34,7 +35,17 @@ namespace impinge
    * so these off-diagonal blocks get that diagonal copied in before AMG sees
    * them.
    *
-   * The pressure and phase-field rows, trivial in solid cells, get Jacobi.
+   * Without fluid cells the pressure and phase-field rows are constrained
+   * (diagonal only) and get Jacobi.
+   *
+   * With fluid cells the preconditioner is block upper triangular over
+   * (phi, p, v) followed by the displacement solve above: ILU on the phase
+   * field block; for the pressure the Cahouet-Chabard approximation of the
+   * inverse Schur complement, S^{-1} = M_{1/(mu+gamma)}^{-1} + (1/dt)
+   * L_{1/rho}^{-1} (Jacobi on the weighted mass, AMG on the 1/rho-weighted
+   * Laplacian), which weighs each phase with its own density and viscosity
+   * and so stays robust at large density ratios; then AMG on the velocity
+   * block with the pressure and phase-field couplings moved to the right.
    */
   class BlockPreconditioner
   {
@@ -54,7 +65,12 @@ namespace impinge
                         bool                                  quasi_static,
                         const Parameters::LinearSolver       &parameters,
                         const Epetra_MultiVector             &rigid_body_modes,
-                        const std::vector<std::vector<bool>> &constant_modes);
+                        const std::vector<std::vector<bool>> &constant_modes,
+                        const dealii::TrilinosWrappers::SparseMatrix
+                                    *pressure_mass    = nullptr,
+                        const dealii::TrilinosWrappers::SparseMatrix
+                                    *pressure_laplace = nullptr,
+                        double       dt               = 1.);
 
     void
     vmult(BlockVector &dst, const BlockVector &src) const;
@@ -63,7 +79,8 @@ namespace impinge
     void
     build_amg(dealii::TrilinosWrappers::PreconditionAMG    &amg,
               const dealii::TrilinosWrappers::SparseMatrix &A,
-              bool with_rigid_body_modes) const;
+              bool with_rigid_body_modes,
+              bool elliptic = true) const;
 
     const BlockMatrix                    &J;
     const bool                            quasi_static;
@@ -78,6 +95,14 @@ namespace impinge
     dealii::TrilinosWrappers::PreconditionAMG     amg_first, amg_second;
     dealii::TrilinosWrappers::PreconditionJacobi  jacobi_p, jacobi_phi;
     mutable dealii::TrilinosWrappers::MPI::Vector tmp;
+
+    // Fluid part.
+    const bool                                    fluid;
+    const double                                  dt;
+    dealii::TrilinosWrappers::PreconditionAMG     amg_laplace;
+    dealii::TrilinosWrappers::PreconditionILU     ilu_phi, ilu_v;
+    bool                                          use_ilu_v = false;
+    mutable dealii::TrilinosWrappers::MPI::Vector tmp_v, tmp_p;
   };
 } // namespace impinge
 

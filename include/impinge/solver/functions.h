@@ -70,6 +70,38 @@ namespace impinge
   private:
     FieldFunction at_old, at_new;
   };
+
+  /**
+   * Initial state of the fluid cells: the phase field (the drop's profile
+   * phi = 1/(1 + exp(d/epsilon)) or <Initial conditions/Phase field>), the
+   * velocity (inside the drop its velocity U, outside the potential flow of
+   * the moving sphere (axisymmetric) or circle (planar), plus its mirror
+   * image about y = 0 so that the wall sees no normal flow; without a drop
+   * <Initial conditions/Velocity>), zero pressure, the initial mesh
+   * displacement.
+   */
+  class InitialFluidFunction : public dealii::Function<dim>
+  {
+  public:
+    InitialFluidFunction(const Parameters::All &prm, double epsilon);
+
+    double
+    value(const dealii::Point<dim> &p,
+          const unsigned int        component) const override;
+    void
+    vector_value(const dealii::Point<dim> &p,
+                 dealii::Vector<double>   &values) const override;
+
+    /** Velocity of the potential flow around the drop at @p x. */
+    dealii::Tensor<1, dim>
+    drop_velocity(const dealii::Point<dim> &x) const;
+
+  private:
+    const Parameters::All      &prm;
+    const double                epsilon;
+    ParsedVectorFunction        displacement, velocity;
+    dealii::FunctionParser<dim> phase_field;
+  };
 } // namespace impinge
 
 #endif

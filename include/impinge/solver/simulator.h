@@ -107,6 +107,10 @@ namespace impinge
     compute_step_quantities() const;
 
   private:
+    /** The fluid entries of @p q (liquid volume, wall load, ...). */
+    void
+    add_fluid_quantities(StepQuantities &q) const;
+
     // --- setup (simulator.cc)
     void
     setup_dofs();
@@ -116,6 +120,22 @@ namespace impinge
     make_constraints(double t_new, double t_old);
     void
     apply_initial_conditions();
+    /** Make the initial velocity discretely divergence-free. */
+    void
+    project_initial_velocity();
+    /** Constraints that come from the material layout: p and phi of DoFs
+     * that touch no fluid cell are zero; u (mesh motion none/prescribed) and
+     * v, p (prescribed velocity) of DoFs that touch no solid cell. */
+    void
+    make_region_constraints(double t_new, double t_old);
+    /** The pressure rows of newton_constraints in pressure-block numbering,
+     * for the Schur complement matrices. */
+    void
+    make_pressure_constraints();
+    /** Next step size from the CFL target, and the mobility gamma from the
+     * largest fluid speed. */
+    double
+    fluid_time_step(double dt_current);
 
     // --- assembly (assembly.cc)
     /** Assemble -R(x) into system_rhs and, if requested, J = dR/dx into
@@ -152,6 +172,14 @@ namespace impinge
     refine_regions();
     void
     adapt_mesh();
+    /** Flag fluid cells in the interface band (grown by layers) for the
+     * maximum level and, if asked, the other fluid cells for coarsening. */
+    void
+    flag_interface_cells(bool coarsen_elsewhere);
+    /** Refine the initial interface to the maximum level, interpolating the
+     * initial state afresh on every pass. */
+    void
+    refine_initial_interface();
 
     // --- output (postprocess/output.cc)
     void
@@ -162,6 +190,9 @@ namespace impinge
     write_vtu();
     void
     write_summary() const;
+    /** Wall and axis profiles at t* = @p t_star. */
+    void
+    write_profiles(double t_star) const;
     void
     print_progress(double wall_seconds_this_step) const;
 
@@ -201,6 +232,18 @@ namespace impinge
     std::unique_ptr<Epetra_MultiVector>    rigid_body_modes;
     std::vector<std::vector<bool>>         constant_modes;
     dealii::TrilinosWrappers::SparseMatrix monolithic_matrix;
+    /** Schur complement pieces: 1/(mu + gamma_gd) pressure mass, 1/rho
+     * pressure Laplacian (pressure-block numbering). */
+    dealii::TrilinosWrappers::SparseMatrix pressure_mass, pressure_laplace;
+    dealii::AffineConstraints<double>      pressure_constraints;
+
+    // Fluid data.
+    bool   has_fluid = false, has_solid = false; ///< on any rank
+    double coarse_cell_edge    = 0.; ///< smallest coarse cell edge [m]
+    double interface_thickness = 1.; ///< epsilon [m]
+    double mobility            = 0.; ///< gamma [m/s]
+    double max_fluid_speed     = 0.; ///< of the last step [m/s]
+    std::size_t next_profile   = 0;  ///< index into Output/Profile times
 
     std::shared_ptr<dealii::Function<dim>> body_force;
     std::unique_ptr<dealii::Function<dim>> traction;

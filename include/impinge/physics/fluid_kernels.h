@@ -1,0 +1,180 @@
+#ifndef impinge_physics_fluid_kernels_h
+#define impinge_physics_fluid_kernels_h
+
+#include <deal.II/base/tensor.h>
+
+#include <impinge/core/types.h>
+
+#include <cmath>
+#include <type_traits>
+
+/**
+ * Pointwise kernels of the two-phase ALE fluid (doc/fluid.md). Like the solid
+ * kernels they are free functions templated on the number type, so that the
+ * cell residual written with them is differentiated by Sacado into the exact
+ * Jacobian. Gradients on the reference configuration are lifted to 3x3
+ * tensors (hoop entry v_r / R in axisymmetric); F = I + Grad u is block
+ * diagonal (2x2 plus the hoop stretch r / R), so spatial gradients are
+ * Grad(.) F^{-1}, with the hoop entry v_r / r.
+ */
+namespace impinge
+{
+  namespace FluidKernels
+  {
+    using dealii::Tensor;
+
+    /** The number type of a product of double and an AD type (or of two
+     * equal types), without Sacado's expression templates. */
+    template <typename NA, typename NB>
+    using Promote = std::conditional_t<std::is_same_v<NA, double>, NB, NA>;
+
+    /** Inverse of the block-diagonal 3x3 F (2x2 block plus F_tt). */
+    template <typename Number>
+    Tensor<2, 3, Number>
+    inverse_deformation_gradient(const Tensor<2, 3, Number> &F)
+    {
+      Tensor<2, 3, Number> Fi;
+      const Number det2 = F[0][0] * F[1][1] - F[0][1] * F[1][0];
+      Fi[0][0]          = F[1][1] / det2;
+      Fi[1][1]          = F[0][0] / det2;
+      Fi[0][1]          = -F[0][1] / det2;
+      Fi[1][0]          = -F[1][0] / det2;
+      Fi[2][2]          = 1. / F[2][2];
+      return Fi;
+    }
+
+    /** J = det F of the block-diagonal F: the 2x2 determinant times the
+     * hoop stretch (1 in planar). */
+    template <typename Number>
+    Number
+    jacobian(const Tensor<2, 3, Number> &F)
+    {
+      return (F[0][0] * F[1][1] - F[0][1] * F[1][0]) * F[2][2];
+    }
+
+    /** A * B for 3x3 tensors of possibly different number types. */
+    template <typename NA, typename NB>
+    auto
+    product(const Tensor<2, 3, NA> &A, const Tensor<2, 3, NB> &B)
+    {
+      using N = Promote<NA, NB>;
+      Tensor<2, 3, N> C;
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          for (unsigned int k = 0; k < 3; ++k)
+            C[i][j] += A[i][k] * B[k][j];
+      return C;
+    }
+
+    /** Spatial gradient of a scalar: F^{-T} Grad q (in-plane part). */
+    template <typename NF, typename NG>
+    auto
+    spatial_gradient(const Tensor<2, 3, NF> &Finv, const Tensor<1, dim, NG> &g)
+    {
+      using N = Promote<NF, NG>;
+      Tensor<1, dim, N> s;
+      for (unsigned int i = 0; i < dim; ++i)
+        for (unsigned int k = 0; k < dim; ++k)
+          s[i] += Finv[k][i] * g[k];
+      return s;
+    }
+
+    /** Newtonian stress sigma = -p I + mu (L + L^T), 3x3 (the hoop entry is
+     * -p + 2 mu v_r / r in axisymmetric; in planar the third row is unused).
+     */
+    template <typename Number>
+    Tensor<2, 3, Number>
+    newtonian_stress(const Tensor<2, 3, Number> &L,
+                     const Number               &p,
+                     const Number               &mu)
+    {
+      Tensor<2, 3, Number> s;
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          s[i][j] = mu * (L[i][j] + L[j][i]);
+      for (unsigned int i = 0; i < 3; ++i)
+        s[i][i] -= p;
+      return s;
+    }
+
+    /**
+     * Capillary stress of the continuum surface force in its weak
+     * (surface-stress) form, T = sigma (|g| I_s - g (x) g / |g|) with
+     * g = grad phi: div T = sigma kappa grad phi for the diffuse interface,
+     * and testing with grad psi needs no curvature. I_s is the identity of
+     * the surface: in axisymmetric it holds the hoop direction (the second
+     * principal curvature 1/r n_r), in planar only the plane. |g| is
+     * regularised by @p delta so that T stays smooth where phi is flat.
+     */
+    template <typename Number>
+    Tensor<2, 3, Number>
+    capillary_stress(const Tensor<1, dim, Number> &g,
+                     const double                  sigma,
+                     const double                  delta,
+                     const CoordinateSystem        coordinates)
+    {
+      using std::sqrt;
+      const Number         norm = sqrt(g * g + delta * delta);
+      Tensor<2, 3, Number> T;
+      for (unsigned int i = 0; i < dim; ++i)
+        {
+          T[i][i] = sigma * norm;
+          for (unsigned int j = 0; j < dim; ++j)
+            T[i][j] -= sigma * g[i] * g[j] / norm;
+        }
+      if (coordinates == CoordinateSystem::axisymmetric)
+        T[2][2] = sigma * norm;
+      return T;
+    }
+
+    /**
+     * SUPG parameter of the momentum equation, tau = ((2 rho / dt)^2 +
+     * (2 rho |a| / h)^2 + (4 mu / h^2)^2)^{-1/2} [m^3 s / kg], h the element
+     * length divided by the velocity degree.
+     */
+    template <typename Number>
+    Number
+    supg_tau(const Number &rho,
+             const Number &mu,
+             const Number &speed,
+             const double  h,
+             const double  dt)
+    {
+      using std::sqrt;
+      const Number a = 2. * rho / dt;
+      const Number b = 2. * rho * speed / h;
+      const Number c = 4. * mu / (h * h);
+      return 1. / sqrt(a * a + b * b + c * c);
+    }
+
+    /** The equilibrium profile of the conservative phase field at signed
+     * distance @p d from the interface (d > 0 outside the liquid). */
+    inline double
+    interface_profile(const double d, const double epsilon)
+    {
+      return 0.5 * (1. - std::tanh(0.5 * d / epsilon));
+    }
+
+    /**
+     * Flux of the interface regularisation (conservative phase field):
+     * gamma (epsilon grad phi - phi (1 - phi) n), with the unit normal @p n
+     * (pointing out of the liquid, -grad phi / |grad phi|, taken from the
+     * previous time level). Its divergence vanishes on the profile above.
+     */
+    template <typename Number>
+    Tensor<1, dim, Number>
+    regularisation_flux(const Number                 &phi,
+                        const Tensor<1, dim, Number> &grad_phi,
+                        const Tensor<1, dim>         &n,
+                        const double                  gamma,
+                        const double                  epsilon)
+    {
+      Tensor<1, dim, Number> f;
+      for (unsigned int d = 0; d < dim; ++d)
+        f[d] = gamma * (epsilon * grad_phi[d] + phi * (1. - phi) * n[d]);
+      return f;
+    }
+  } // namespace FluidKernels
+} // namespace impinge
+
+#endif
