@@ -5,7 +5,7 @@
 # directory; results go to the case's <Output/Directory>.
 set -e
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
-case_file="${1:-$IMPINGE_ROOT/prm/substrate_impact_load.prm}"
+case_file="${1:-$IMPINGE_ROOT/prm/droplet_impact_rigid.prm}"
 [ -f "$case_file" ] || { echo "contrib/run.sh: no such file: $case_file" >&2; exit 1; }
 impinge_install_packages
 impinge_build

@@ -248,13 +248,21 @@ namespace impinge
           << (prm.geometry.coordinate_system == CoordinateSystem::axisymmetric ?
                 "axisymmetric" :
                 "planar")
-          << " solid, " << triangulation.n_global_active_cells() << " cells, "
+          << (has_fluid && has_solid ? " fluid + solid, " :
+              has_fluid              ? " fluid, " :
+                                       " solid, ")
+          << triangulation.n_global_active_cells() << " cells, "
           << dofs.n_dofs() << " DoFs (";
     for (unsigned int b = 0; b < Layout::n_blocks; ++b)
       pcout << (b ? " + " : "") << owned_partitioning[b].size();
     pcout << "), " << Utilities::MPI::n_mpi_processes(mpi_communicator)
-          << " MPI rank(s); c_P = " << prm.solid.p_wave_speed()
-          << " m/s, c_S = " << prm.solid.s_wave_speed() << " m/s" << std::endl;
+          << " MPI rank(s)";
+    if (has_solid)
+      pcout << "; c_P = " << prm.solid.p_wave_speed()
+            << " m/s, c_S = " << prm.solid.s_wave_speed() << " m/s";
+    if (has_fluid)
+      pcout << "; interface thickness " << interface_thickness << " m";
+    pcout << std::endl;
   }
 
   void

@@ -1,0 +1,146 @@
+// Unit tests of the pointwise fluid kernels (include/impinge/physics/
+// fluid_kernels.h) and of the initial drop flow:
+// - F^{-1} F = I and J = det F for a block-diagonal F with a hoop stretch;
+// - the capillary stress is tangential (T g = 0 in the plane) with trace
+//   sigma |g| (planar) and 2 sigma |g| (axisymmetric, hoop direction);
+// - the regularisation flux vanishes on the equilibrium profile;
+// - the Newtonian stress has trace -3 p + 2 mu div v;
+// - the potential flow around the drop is divergence-free outside it (with
+//   the hoop term v_r / r in axisymmetric) and its normal component matches
+//   U.n on the drop surface.
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <impinge/physics/fluid_kernels.h>
+#include <impinge/physics/solid_kernels.h>
+#include <impinge/solver/functions.h>
+
+#include <cmath>
+
+#include "tests.h"
+
+using namespace dealii;
+using namespace impinge;
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  auto &out = impinge_tests::output();
+  using namespace FluidKernels;
+
+  {
+    Tensor<2, 3> F;
+    F[0][0] = 1.1, F[0][1] = 0.2, F[1][0] = -0.1, F[1][1] = 0.9,
+    F[2][2] = 1.05;
+    const Tensor<2, 3> I = product(inverse_deformation_gradient(F), F);
+    out << "F^-1 F = I: "
+        << ((I - unit_symmetric_tensor<3>()).norm() < 1e-14 ? "yes" : "NO")
+        << ", J = det F: "
+        << (std::abs(jacobian(F) - determinant(F)) < 1e-14 ? "yes" : "NO")
+        << std::endl;
+  }
+  {
+    Tensor<1, dim> g;
+    g[0] = 3., g[1] = -4.;
+    for (const auto c :
+         {CoordinateSystem::planar, CoordinateSystem::axisymmetric})
+      {
+        const Tensor<2, 3> T = capillary_stress(g, 2., 0., c);
+        Tensor<1, dim>     Tg;
+        for (unsigned int i = 0; i < dim; ++i)
+          for (unsigned int j = 0; j < dim; ++j)
+            Tg[i] += T[i][j] * g[j];
+        const double expected =
+          (c == CoordinateSystem::planar ? 1. : 2.) * 2. * 5.;
+        out << (c == CoordinateSystem::planar ? "planar" : "axisymmetric")
+            << " capillary stress tangential: "
+            << (Tg.norm() < 1e-13 ? "yes" : "NO") << ", trace sigma |g| x "
+            << (c == CoordinateSystem::planar ? 1 : 2) << ": "
+            << (std::abs(trace(T) - expected) < 1e-13 ? "yes" : "NO")
+            << std::endl;
+      }
+  }
+  {
+    // Profile phi(d) = 1/(1 + exp(d/eps)) along the normal n.
+    const double   eps = 0.01;
+    Tensor<1, dim> n;
+    n[0]         = 0.6;
+    n[1]         = 0.8;
+    double worst = 0.;
+    for (double d = -0.05; d <= 0.05; d += 0.001)
+      {
+        const double   phi  = interface_profile(d, eps);
+        const double   dphi = -phi * (1. - phi) / eps;
+        Tensor<1, dim> grad = dphi * n;
+        worst = std::max(worst,
+                         regularisation_flux(phi, grad, n, 1., eps).norm());
+      }
+    out << "regularisation flux vanishes on the profile: "
+        << (worst < 1e-14 ? "yes" : "NO") << std::endl;
+  }
+  {
+    Tensor<2, 3> L;
+    L[0][0] = 0.3, L[0][1] = 1.2, L[1][0] = -0.4, L[1][1] = 0.5,
+    L[2][2] = -0.1;
+    const Tensor<2, 3> s = newtonian_stress(L, 2., 0.7);
+    out << "trace of the Newtonian stress: "
+        << (std::abs(trace(s) - (-6. + 2. * 0.7 * 0.7)) < 1e-14 ? "yes" :
+                                                                  "NO")
+        << std::endl;
+  }
+  for (const bool axi : {false, true})
+    {
+      Parameters::All  p;
+      ParameterHandler prm;
+      p.read_from_string(
+        std::string("subsection Geometry\n set Coordinate system = ") +
+          (axi ? "axisymmetric" : "planar") +
+          "\n set Solid region = false\nend\n"
+          "subsection Initial conditions\n set Drop radius = 0.25\n"
+          " set Drop center = " +
+          (axi ? "0" : "0.4") +
+          ", 1\n set Drop velocity = 0.3, -1\n set Wall image = false\n"
+          "end\n",
+        prm);
+      if (axi)
+        p.initial_conditions.drop_velocity[0] = 0.; // on the axis
+      const InitialFluidFunction f(p, 0.01);
+      const Point<dim>           c = p.initial_conditions.drop_center;
+      double                     div_max = 0., jump_max = 0.;
+      const double               h       = 1e-5;
+      for (unsigned int k = 0; k < 40; ++k)
+        {
+          const double   a = 0.1 + 3. * k / 40.;
+          Tensor<1, dim> e;
+          e[0] = std::cos(a), e[1] = std::sin(a);
+          if (axi && e[0] < 0.)
+            e[0] = -e[0];
+          for (const double rr : {0.3, 0.45, 0.8})
+            {
+              const Point<dim> x = c + rr * e;
+              double           div = 0.;
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  Point<dim> xp = x, xm = x;
+                  xp[d] += h, xm[d] -= h;
+                  div += (f.drop_velocity(xp)[d] - f.drop_velocity(xm)[d]) /
+                         (2. * h);
+                }
+              if (axi)
+                div += f.drop_velocity(x)[0] / x[0];
+              div_max = std::max(div_max, std::abs(div));
+            }
+          const Point<dim> xs = c + (0.25 + 1e-9) * e;
+          jump_max            = std::max(jump_max,
+                              std::abs((f.drop_velocity(xs) -
+                                        p.initial_conditions.drop_velocity) *
+                                       e));
+        }
+      out << (axi ? "axisymmetric" : "planar")
+          << " drop flow divergence-free outside: "
+          << (div_max < 1e-6 ? "yes" : "NO")
+          << ", normal velocity continuous at the surface: "
+          << (jump_max < 1e-6 ? "yes" : "NO") << std::endl;
+    }
+}
