@@ -26,13 +26,12 @@ int
 main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  auto &out = impinge_tests::output();
+  auto                            &out = impinge_tests::output();
   using namespace FluidKernels;
 
   {
     Tensor<2, 3> F;
-    F[0][0] = 1.1, F[0][1] = 0.2, F[1][0] = -0.1, F[1][1] = 0.9,
-    F[2][2] = 1.05;
+    F[0][0] = 1.1, F[0][1] = 0.2, F[1][0] = -0.1, F[1][1] = 0.9, F[2][2] = 1.05;
     const Tensor<2, 3> I = product(inverse_deformation_gradient(F), F);
     out << "F^-1 F = I: "
         << ((I - unit_symmetric_tensor<3>()).norm() < 1e-14 ? "yes" : "NO")
@@ -73,20 +72,18 @@ main(int argc, char **argv)
         const double   phi  = interface_profile(d, eps);
         const double   dphi = -phi * (1. - phi) / eps;
         Tensor<1, dim> grad = dphi * n;
-        worst = std::max(worst,
-                         regularisation_flux(phi, grad, n, 1., eps).norm());
+        worst =
+          std::max(worst, regularisation_flux(phi, grad, n, 1., eps).norm());
       }
     out << "regularisation flux vanishes on the profile: "
         << (worst < 1e-14 ? "yes" : "NO") << std::endl;
   }
   {
     Tensor<2, 3> L;
-    L[0][0] = 0.3, L[0][1] = 1.2, L[1][0] = -0.4, L[1][1] = 0.5,
-    L[2][2] = -0.1;
+    L[0][0] = 0.3, L[0][1] = 1.2, L[1][0] = -0.4, L[1][1] = 0.5, L[2][2] = -0.1;
     const Tensor<2, 3> s = newtonian_stress(L, 2., 0.7);
     out << "trace of the Newtonian stress: "
-        << (std::abs(trace(s) - (-6. + 2. * 0.7 * 0.7)) < 1e-14 ? "yes" :
-                                                                  "NO")
+        << (std::abs(trace(s) - (-6. + 2. * 0.7 * 0.7)) < 1e-14 ? "yes" : "NO")
         << std::endl;
   }
   for (const bool axi : {false, true})
@@ -106,9 +103,9 @@ main(int argc, char **argv)
       if (axi)
         p.initial_conditions.drop_velocity[0] = 0.; // on the axis
       const InitialFluidFunction f(p, 0.01);
-      const Point<dim>           c = p.initial_conditions.drop_center;
+      const Point<dim>           c       = p.initial_conditions.drop_center;
       double                     div_max = 0., jump_max = 0.;
-      const double               h       = 1e-5;
+      const double               h = 1e-5;
       for (unsigned int k = 0; k < 40; ++k)
         {
           const double   a = 0.1 + 3. * k / 40.;
@@ -118,7 +115,7 @@ main(int argc, char **argv)
             e[0] = -e[0];
           for (const double rr : {0.3, 0.45, 0.8})
             {
-              const Point<dim> x = c + rr * e;
+              const Point<dim> x   = c + rr * e;
               double           div = 0.;
               for (unsigned int d = 0; d < dim; ++d)
                 {

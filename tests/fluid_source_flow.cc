@@ -71,10 +71,10 @@ namespace
   Errors
   errors(const Simulator &sim)
   {
-    const auto         &dofs = sim.dof_handler();
-    const MappingQ<dim> mapping(1);
-    const QGauss<dim>   q(5);
-    FEValues<dim>       fev(mapping,
+    const auto                 &dofs = sim.dof_handler();
+    const MappingQ<dim>         mapping(1);
+    const QGauss<dim>           q(5);
+    FEValues<dim>               fev(mapping,
                       dofs.get_fe(),
                       q,
                       update_values | update_gradients | update_JxW_values |
@@ -87,20 +87,20 @@ namespace
       if (cell->is_locally_owned())
         {
           fev.reinit(cell);
-          fev[FEValuesExtractors::Vector(Layout::velocity)]
-            .get_function_values(sim.solution(), v);
+          fev[FEValuesExtractors::Vector(Layout::velocity)].get_function_values(
+            sim.solution(), v);
           fev[FEValuesExtractors::Vector(Layout::velocity)]
             .get_function_gradients(sim.solution(), gv);
-          fev[FEValuesExtractors::Scalar(Layout::pressure)]
-            .get_function_values(sim.solution(), p);
+          fev[FEValuesExtractors::Scalar(Layout::pressure)].get_function_values(
+            sim.solution(), p);
           for (unsigned int k = 0; k < q.size(); ++k)
             {
-              const double r = fev.quadrature_point(k)[0];
-              const double w = fev.JxW(k) * 2. * numbers::PI * r;
+              const double   r = fev.quadrature_point(k)[0];
+              const double   w = fev.JxW(k) * 2. * numbers::PI * r;
               Tensor<1, dim> ve;
               ve[0] = C / r;
               Tensor<2, dim> ge;
-              ge[0][0] = -C / (r * r);
+              ge[0][0]        = -C / (r * r);
               const double pe = -rho * C * C / (2. * r * r);
               e[0] += (v[k] - ve).norm_square() * w;
               // Including the hoop part (v_r - v_r,exact)/r of the gradient.
@@ -119,8 +119,8 @@ int
 main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  auto &out = impinge_tests::output();
-  std::vector<Errors> e;
+  auto                            &out = impinge_tests::output();
+  std::vector<Errors>              e;
   for (const unsigned int level : {1u, 2u, 3u})
     {
       Parameters::All  parameters;

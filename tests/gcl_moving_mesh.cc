@@ -22,8 +22,8 @@ int
 main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  auto &out = impinge_tests::output();
-  const std::string input = R"(
+  auto                            &out   = impinge_tests::output();
+  const std::string                input = R"(
 subsection Geometry
   set Coordinate system = planar
   set Width = 1
@@ -73,18 +73,18 @@ subsection Output
   set Progress = false
 end
 )";
-  Parameters::All  parameters;
-  ParameterHandler prm;
+  Parameters::All                  parameters;
+  ParameterHandler                 prm;
   parameters.read_from_string(input, prm);
   Simulator sim(parameters, MPI_COMM_WORLD);
   sim.run();
 
   // Largest deviations over the locally owned DoFs of each block.
-  const auto &x = sim.solution();
-  double      dv = 0., dp = 0., dphi = 0., umax = 0.;
-  double      p_ref = 0.;
-  bool        have_p = false;
-  const auto &fe     = sim.dof_handler().get_fe();
+  const auto                          &x  = sim.solution();
+  double                               dv = 0., dp = 0., dphi = 0., umax = 0.;
+  double                               p_ref  = 0.;
+  bool                                 have_p = false;
+  const auto                          &fe     = sim.dof_handler().get_fe();
   std::vector<types::global_dof_index> local(fe.n_dofs_per_cell());
   for (const auto &cell : sim.dof_handler().active_cell_iterators())
     if (cell->is_locally_owned())
@@ -92,7 +92,7 @@ end
         cell->get_dof_indices(local);
         for (unsigned int i = 0; i < local.size(); ++i)
           {
-            const unsigned int c = fe.system_to_component_index(i).first;
+            const unsigned int c     = fe.system_to_component_index(i).first;
             const double       value = x(local[i]);
             if (c < Layout::displacement)
               dv = std::max(dv, std::abs(value - (c == 0 ? 1. : 0.5)));

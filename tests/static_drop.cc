@@ -62,7 +62,7 @@ namespace
   double
   pressure_jump(const Simulator &sim)
   {
-    const auto       &dofs = sim.dof_handler();
+    const auto         &dofs = sim.dof_handler();
     const MappingQ<dim> mapping(1);
     const QGauss<dim>   q(3);
     FEValues<dim>       fev(mapping,
@@ -78,8 +78,8 @@ namespace
       if (cell->is_locally_owned())
         {
           fev.reinit(cell);
-          fev[FEValuesExtractors::Scalar(Layout::pressure)]
-            .get_function_values(sim.solution(), p);
+          fev[FEValuesExtractors::Scalar(Layout::pressure)].get_function_values(
+            sim.solution(), p);
           fev[FEValuesExtractors::Scalar(Layout::phase_field)]
             .get_function_values(sim.solution(), phi);
           for (unsigned int k = 0; k < q.size(); ++k)
@@ -108,7 +108,7 @@ int
 main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  auto &out = impinge_tests::output();
+  auto                            &out = impinge_tests::output();
   out << std::setprecision(3);
   for (const bool axi : {false, true})
     {
@@ -126,8 +126,7 @@ main(int argc, char **argv)
           speed[level - 2]   = sim.statistics().last.max_fluid_speed;
           out << (axi ? "axisymmetric" : "planar") << " h = 1/"
               << 4 * (1 << level) << ": jump / Laplace value = " << std::fixed
-              << std::setprecision(3) << jump / exact
-              << std::defaultfloat;
+              << std::setprecision(3) << jump / exact << std::defaultfloat;
           if (level == 3)
             out << ", within 2 %: " << (error < 0.02 ? "yes" : "NO");
           out << std::endl;

@@ -26,7 +26,7 @@ namespace
   std::string
   input(const unsigned int level)
   {
-    const double h = 0.25 / (1 << level);
+    const double       h = 0.25 / (1 << level);
     std::ostringstream s;
     s << std::setprecision(16)
       << "subsection Geometry\n  set Coordinate system = planar\n"
@@ -80,9 +80,9 @@ namespace
             {
               const double d =
                 (fev.quadrature_point(k) - Point<dim>(0.5, 0.75)).norm() - 0.15;
-              e += std::abs(phi[k] -
-                            FluidKernels::interface_profile(d, epsilon)) *
-                   fev.JxW(k);
+              e +=
+                std::abs(phi[k] - FluidKernels::interface_profile(d, epsilon)) *
+                fev.JxW(k);
             }
         }
     return Utilities::MPI::sum(e, MPI_COMM_WORLD);
@@ -93,8 +93,8 @@ int
 main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  auto  &out = impinge_tests::output();
-  double errors[2];
+  auto                            &out = impinge_tests::output();
+  double                           errors[2];
   for (const unsigned int level : {3u, 4u})
     {
       Parameters::All  parameters;

@@ -366,13 +366,13 @@ namespace impinge
     TimeStepping::parse_parameters(ParameterHandler &prm)
     {
       prm.enter_subsection("Time stepping");
-      scheme       = prm.get("Scheme") == "theta" ? TimeScheme::theta :
-                                                    TimeScheme::energy_conserving;
-      theta        = prm.get_double("Theta");
-      time_step    = prm.get_double("Time step");
-      end_time     = prm.get_double("End time");
-      max_steps    = prm.get_integer("Maximum number of steps");
-      quasi_static = prm.get_bool("Quasi-static");
+      scheme            = prm.get("Scheme") == "theta" ? TimeScheme::theta :
+                                                         TimeScheme::energy_conserving;
+      theta             = prm.get_double("Theta");
+      time_step         = prm.get_double("Time step");
+      end_time          = prm.get_double("End time");
+      max_steps         = prm.get_integer("Maximum number of steps");
+      quasi_static      = prm.get_bool("Quasi-static");
       cfl               = prm.get_double("CFL number");
       minimum_time_step = prm.get_double("Minimum time step");
       maximum_time_step = prm.get_double("Maximum time step");
@@ -502,15 +502,14 @@ namespace impinge
     LinearSolver::parse_parameters(ParameterHandler &prm)
     {
       prm.enter_subsection("Linear solver");
-      method              = prm.get("Method");
-      direct_solver       = prm.get("Direct solver");
-      relative_tolerance  = prm.get_double("Relative tolerance");
-      max_iterations      = prm.get_integer("Maximum iterations");
-      gmres_restart       = prm.get_integer("GMRES restart");
-      amg_threshold       = prm.get_double("AMG threshold");
-      amg_smoother_sweeps = prm.get_integer("AMG smoother sweeps");
-      fluid_velocity_preconditioner =
-        prm.get("Fluid velocity preconditioner");
+      method                        = prm.get("Method");
+      direct_solver                 = prm.get("Direct solver");
+      relative_tolerance            = prm.get_double("Relative tolerance");
+      max_iterations                = prm.get_integer("Maximum iterations");
+      gmres_restart                 = prm.get_integer("GMRES restart");
+      amg_threshold                 = prm.get_double("AMG threshold");
+      amg_smoother_sweeps           = prm.get_integer("AMG smoother sweeps");
+      fluid_velocity_preconditioner = prm.get("Fluid velocity preconditioner");
       prm.leave_subsection();
     }
 
@@ -761,12 +760,12 @@ namespace impinge
     BoundaryConditions::parse_parameters(ParameterHandler &prm)
     {
       prm.enter_subsection("Boundary conditions");
-      fixed      = parse_ids(prm.get("Fixed"));
-      roller     = parse_ids(prm.get("Roller"));
-      absorbing  = parse_ids(prm.get("Absorbing"));
-      traction   = parse_ids(prm.get("Traction"));
-      prescribed = parse_ids(prm.get("Prescribed displacement"));
-      open       = parse_ids(prm.get("Open"));
+      fixed         = parse_ids(prm.get("Fixed"));
+      roller        = parse_ids(prm.get("Roller"));
+      absorbing     = parse_ids(prm.get("Absorbing"));
+      traction      = parse_ids(prm.get("Traction"));
+      prescribed    = parse_ids(prm.get("Prescribed displacement"));
+      open          = parse_ids(prm.get("Open"));
       open_pressure = prm.get_double("Open pressure");
       prm.enter_subsection("Traction function");
       traction_function.parse_parameters(prm);
@@ -1101,8 +1100,8 @@ namespace impinge
       profile_times = Utilities::string_to_double(
         Utilities::split_string_list(prm.get("Profile times"), ','));
       profile_height = prm.get_double("Profile height");
-      wall_id = static_cast<types::boundary_id>(
-        prm.get_integer("Wall boundary id"));
+      wall_id =
+        static_cast<types::boundary_id>(prm.get_integer("Wall boundary id"));
       prm.leave_subsection();
       if (directory.empty())
         input_error("Output/Directory", "must not be empty.");

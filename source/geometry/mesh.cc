@@ -63,13 +63,11 @@ namespace impinge
         steps[1].insert(steps[1].end(),
                         n_cells(p.fluid_height),
                         p.fluid_height / n_cells(p.fluid_height));
-      GridGenerator::subdivided_hyper_rectangle(triangulation,
-                                                steps,
-                                                Point<dim>(p.inner_radius,
-                                                           z_min),
-                                                Point<dim>(p.inner_radius +
-                                                             p.width,
-                                                           z_max));
+      GridGenerator::subdivided_hyper_rectangle(
+        triangulation,
+        steps,
+        Point<dim>(p.inner_radius, z_min),
+        Point<dim>(p.inner_radius + p.width, z_max));
 
       // Ids by position. A tolerance relative to the cell size keeps the
       // test robust to round-off in the generated vertices.

@@ -99,12 +99,12 @@ namespace impinge
   void
   Simulator::add_fluid_quantities(StepQuantities &q) const
   {
-    const auto                       cs  = prm.geometry.coordinate_system;
-    const bool                       axi = cs == CoordinateSystem::axisymmetric;
-    const auto                      &fp  = prm.fluid;
-    const QGauss<dim>                quadrature(fe.degree + 1);
-    const QGauss<dim - 1>            face_quadrature(fe.degree + 1);
-    const UpdateFlags                flags = update_values | update_gradients |
+    const auto            cs  = prm.geometry.coordinate_system;
+    const bool            axi = cs == CoordinateSystem::axisymmetric;
+    const auto           &fp  = prm.fluid;
+    const QGauss<dim>     quadrature(fe.degree + 1);
+    const QGauss<dim - 1> face_quadrature(fe.degree + 1);
+    const UpdateFlags     flags = update_values | update_gradients |
                               update_quadrature_points | update_JxW_values;
     FEValues<dim>                    fev(mapping, fe, quadrature, flags);
     FEFaceValues<dim>                ffev(mapping,
@@ -137,7 +137,7 @@ namespace impinge
           fev[phase].get_function_gradients(current, grad_phi);
           for (unsigned int k = 0; k < nq; ++k)
             {
-              const Point<dim> &X = fev.quadrature_point(k);
+              const Point<dim>  &X = fev.quadrature_point(k);
               const Tensor<2, 3> F = SolidKernels::deformation_gradient(
                 SolidKernels::lifted_gradient(grad_u[k], u[k][0], X[0], cs));
               const Tensor<2, 3> Finv =
@@ -163,7 +163,7 @@ namespace impinge
                 cell->face(f)->boundary_id() == prm.output.wall_id)
               {
                 ffev.reinit(cell, f);
-                const unsigned int nf = face_quadrature.size();
+                const unsigned int          nf = face_quadrature.size();
                 std::vector<double>         pf(nf), phif(nf);
                 std::vector<Tensor<2, dim>> gvf(nf);
                 ffev[pressure].get_function_values(current, pf);
@@ -177,8 +177,8 @@ namespace impinge
                       ffev.JxW(k) * (axi ? 2. * numbers::PI * X[0] : 1.);
                     // Normal force on the wall: -n.sigma.n with the fluid's
                     // outward normal n.
-                    const double tau_nn = 2. * fp.viscosity(phif[k]) *
-                                          (n * (gvf[k] * n));
+                    const double tau_nn =
+                      2. * fp.viscosity(phif[k]) * (n * (gvf[k] * n));
                     force += (pf[k] - tau_nn) * w;
                     wall_p = std::max(wall_p, pf[k]);
                     if (phif[k] > 0.5)
@@ -272,8 +272,8 @@ namespace impinge
       return;
     const auto &q = stats.last;
     *time_series << step_number << ',' << sci(current_time, 10) << ','
-                 << sci(prm.t_star(current_time), 8)
-                 << ',' << sci(current_dt, 6) << ',' << newton_iterations << ','
+                 << sci(prm.t_star(current_time), 8) << ','
+                 << sci(current_dt, 6) << ',' << newton_iterations << ','
                  << linear_iterations << ',' << dofs.n_dofs() << ','
                  << triangulation.n_global_active_cells() << ','
                  << sci(q.max_von_mises, 8) << ',' << sci(q.max_displacement, 8)
@@ -288,8 +288,8 @@ namespace impinge
                  << sci(q.fluid_kinetic_energy, 8) << ','
                  << sci(q.max_pressure, 8) << ',' << sci(q.min_phi, 4) << ','
                  << sci(q.max_phi, 4) << ',' << sci(q.centroid_y, 8) << ','
-                 << sci(q.phase_velocity_y, 8) << ','
-                 << sci(q.circularity, 6) << '\n';
+                 << sci(q.phase_velocity_y, 8) << ',' << sci(q.circularity, 6)
+                 << '\n';
     time_series->flush();
   }
 
@@ -377,7 +377,7 @@ namespace impinge
             {
               const auto [lo, hi] = cell->bounding_box().get_boundary_points();
               const unsigned int across = wall ? 1 : 0, along = wall ? 0 : 1;
-              const double       c      = wall ? y0 : 0.;
+              const double       c = wall ? y0 : 0.;
               if (c < lo[across] || c >= hi[across])
                 continue;
               std::vector<Point<dim>> unit(line.size());
@@ -397,16 +397,15 @@ namespace impinge
                                 Quadrature<dim>(unit),
                                 update_values | update_quadrature_points);
               fev.reinit(cell);
-              std::vector<Vector<double>> values(unit.size(),
-                                                 Vector<double>(
-                                                   Layout::n_components));
+              std::vector<Vector<double>> values(
+                unit.size(), Vector<double>(Layout::n_components));
               fev.get_function_values(current, values);
               for (unsigned int k = 0; k < unit.size(); ++k)
                 rows.push_back({{fev.quadrature_point(k)[along] / R,
-                                values[k][Layout::pressure] / P,
-                                values[k][Layout::velocity] / V0,
-                                values[k][Layout::velocity + 1] / V0,
-                                values[k][Layout::phase_field]}});
+                                 values[k][Layout::pressure] / P,
+                                 values[k][Layout::velocity] / V0,
+                                 values[k][Layout::velocity + 1] / V0,
+                                 values[k][Layout::phase_field]}});
             }
         const auto all = Utilities::MPI::gather(mpi_communicator, rows, 0);
         if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
@@ -442,9 +441,8 @@ namespace impinge
     const double left = elapsed / std::max(current_time, 1e-300) *
                         std::max(0., prm.time_stepping.end_time - current_time);
     pcout << "step " << std::setw(5) << step_number << "  t* " << std::setw(10)
-          << std::setprecision(4)
-          << prm.t_star(current_time)
-          << "  dt " << sci(current_dt, 2) << "  newton " << newton_iterations
+          << std::setprecision(4) << prm.t_star(current_time) << "  dt "
+          << sci(current_dt, 2) << "  newton " << newton_iterations
           << "  linear " << std::setw(4) << linear_iterations << "  dofs "
           << dofs.n_dofs() << "  wall " << std::fixed << std::setprecision(2)
           << wall_seconds << " s  left " << std::setprecision(0) << left << " s"
@@ -543,8 +541,8 @@ namespace impinge
             << "final wall force [N]: " << sci(s.last.wall_force, 4) << '\n'
             << "final wetted radius [m]: " << sci(s.last.wetted_radius, 3)
             << '\n'
-            << "final max fluid speed [m/s]: "
-            << sci(s.last.max_fluid_speed, 3) << '\n'
+            << "final max fluid speed [m/s]: " << sci(s.last.max_fluid_speed, 3)
+            << '\n'
             << "final pressure range [Pa]: " << sci(s.last.min_pressure, 4)
             << ' ' << sci(s.last.max_pressure, 4) << '\n';
       }

@@ -79,8 +79,7 @@ namespace impinge
         const auto  &g   = inputs.solution_gradients[q];
         computed[q][0]   = prm.fluid.density(phi);
         computed[q][1]   = prm.fluid.viscosity(phi);
-        computed[q][2] =
-          g[Layout::velocity][1] - g[Layout::velocity + 1][0];
+        computed[q][2]   = g[Layout::velocity][1] - g[Layout::velocity + 1][0];
       }
   }
 

@@ -43,19 +43,19 @@ namespace impinge
     /** Data of one step that the fluid residual needs (doc/fluid.md). */
     struct FluidContext
     {
-      double rho_l, rho_g, mu_l, mu_g;
-      double sigma;    ///< surface tension [N/m]
-      double epsilon;  ///< interface thickness [m]
-      double gamma;    ///< regularisation velocity [m/s]
-      double delta;    ///< regularisation of |grad phi| [1/m]
-      bool   supg;
-      double grad_div; ///< [-]
-      double backflow; ///< [-]
-      double p_open;   ///< [Pa]
-      double phi_inflow;
-      bool   mesh_rows; ///< assemble the harmonic mesh equation
-      double mesh_scale; ///< rho_l / dt h_c^2 [kg/(m s)]
-      double coarse_h;   ///< [m]
+      double       rho_l, rho_g, mu_l, mu_g;
+      double       sigma;   ///< surface tension [N/m]
+      double       epsilon; ///< interface thickness [m]
+      double       gamma;   ///< regularisation velocity [m/s]
+      double       delta;   ///< regularisation of |grad phi| [1/m]
+      bool         supg;
+      double       grad_div; ///< [-]
+      double       backflow; ///< [-]
+      double       p_open;   ///< [Pa]
+      double       phi_inflow;
+      bool         mesh_rows;  ///< assemble the harmonic mesh equation
+      double       mesh_scale; ///< rho_l / dt h_c^2 [kg/(m s)]
+      double       coarse_h;   ///< [m]
       unsigned int velocity_degree;
 
       template <typename Number>
@@ -224,12 +224,11 @@ namespace impinge
       using namespace SolidKernels;
       using namespace FluidKernels;
       using std::sqrt;
-      const auto   cs  = ctx.coordinates;
-      const bool   axi = cs == CoordinateSystem::axisymmetric;
-      const double dt  = ctx.dt;
-      const double h   = cell_h / fc.velocity_degree;
-      const double mesh_k =
-        fc.mesh_scale * std::pow(fc.coarse_h / cell_h, 1.);
+      const auto   cs     = ctx.coordinates;
+      const bool   axi    = cs == CoordinateSystem::axisymmetric;
+      const double dt     = ctx.dt;
+      const double h      = cell_h / fc.velocity_degree;
+      const double mesh_k = fc.mesh_scale * std::pow(fc.coarse_h / cell_h, 1.);
       for (auto &r : R)
         r = 0.;
 
@@ -245,7 +244,8 @@ namespace impinge
             evaluate_fluid(fev, component, x_old, q, false);
 
           // Geometry at t_{n+1}, t_n and the midpoint.
-          const ALEGeometry<Number> g = ale_geometry(now.grad_u, now.u[0], r, cs);
+          const ALEGeometry<Number> g =
+            ale_geometry(now.grad_u, now.u[0], r, cs);
           const ALEGeometry<double> g_old =
             ale_geometry(was.grad_u, was.u[0], r, cs);
           Tensor<2, dim, Number> grad_u_mid;
@@ -260,11 +260,11 @@ namespace impinge
           for (unsigned int d = 0; d < dim; ++d)
             a[d] = now.v[d] - (now.u[d] - was.u[d]) / dt;
 
-          const Number rho = fc.density(now.phi);
-          const Number mu  = fc.viscosity(now.phi);
-          const Tensor<2, 3, Number> L = product(
-            lifted_gradient(now.grad_v, now.v[0], r, cs), g.Finv);
-          const Number div_v = L[0][0] + L[1][1] + L[2][2];
+          const Number               rho = fc.density(now.phi);
+          const Number               mu  = fc.viscosity(now.phi);
+          const Tensor<2, 3, Number> L =
+            product(lifted_gradient(now.grad_v, now.v[0], r, cs), g.Finv);
+          const Number                 div_v = L[0][0] + L[1][1] + L[2][2];
           const Tensor<1, dim, Number> grad_x_phi =
             spatial_gradient(g.Finv, now.grad_phi);
           Tensor<2, 3, Number> stress = newtonian_stress(L, now.p, mu);
@@ -291,8 +291,7 @@ namespace impinge
                     {
                       conv += L[d][k] * a[k];
                       lap += now.hessian_v[d][k][k];
-                      strain +=
-                        (L[d][k] + L[k][d]) * grad_mu[k];
+                      strain += (L[d][k] + L[k][d]) * grad_mu[k];
                     }
                   if (axi)
                     {
@@ -334,8 +333,8 @@ namespace impinge
                   const unsigned int d = c - Layout::velocity;
                   // Row d of grad_x psi = Grad psi F^{-1}, with the hoop
                   // entry psi_r / r.
-                  Tensor<1, dim, Number> gx = spatial_gradient(g.Finv, G);
-                  Number                 m  = 0.;
+                  Tensor<1, dim, Number> gx      = spatial_gradient(g.Finv, G);
+                  Number                 m       = 0.;
                   Number                 div_psi = gx[d];
                   for (unsigned int k = 0; k < dim; ++k)
                     m += stress[d][k] * gx[k];
@@ -372,9 +371,9 @@ namespace impinge
                 {
                   const Tensor<1, dim, Number> gm =
                     spatial_gradient(g_mid.Finv, G);
-                  R[i] += w * ((g.J * now.phi - g_old.J * was.phi) / dt * N -
-                               g_mid.J * now.phi * (a * gm) +
-                               g_mid.J * (flux * gm));
+                  R[i] +=
+                    w * ((g.J * now.phi - g_old.J * was.phi) / dt * N -
+                         g_mid.J * now.phi * (a * gm) + g_mid.J * (flux * gm));
                 }
             }
         }
@@ -401,8 +400,8 @@ namespace impinge
       const auto cs = ctx.coordinates;
       for (unsigned int q = 0; q < fev.n_quadrature_points; ++q)
         {
-          const Point<dim> &X = fev.quadrature_point(q);
-          const double      w = fev.JxW(q) * geometric_weight(X, cs);
+          const Point<dim>         &X = fev.quadrature_point(q);
+          const double              w = fev.JxW(q) * geometric_weight(X, cs);
           const PointFields<Number> now =
             evaluate_fluid(fev, component, x, q, false);
           const PointFields<double> was =
@@ -416,10 +415,10 @@ namespace impinge
           Tensor<1, dim, Number> a;
           for (unsigned int d = 0; d < dim; ++d)
             a[d] = now.v[d] - (now.u[d] - was.u[d]) / ctx.dt;
-          const Number flow    = a * nds;
-          const Number phi_b   = flow > 0. ? now.phi : Number(fc.phi_inflow);
-          const Number rho     = fc.density(now.phi);
-          const Number inflow  = flow < 0. ? flow : Number(0.);
+          const Number flow   = a * nds;
+          const Number phi_b  = flow > 0. ? now.phi : Number(fc.phi_inflow);
+          const Number rho    = fc.density(now.phi);
+          const Number inflow = flow < 0. ? flow : Number(0.);
           for (unsigned int i = 0; i < x.size(); ++i)
             {
               const unsigned int c = component[i];
@@ -608,33 +607,33 @@ namespace impinge
      */
     template <typename CellIterator>
     void
-    schur_cell_matrices(const FEValues<dim>                             &fev,
-                        const std::vector<unsigned int>                 &p_local,
-                        const std::vector<double>                       &x,
-                        const std::vector<unsigned int>                 &component,
-                        const FluidContext                              &fc,
-                        const double                                     cell_h,
+    schur_cell_matrices(const FEValues<dim>             &fev,
+                        const std::vector<unsigned int> &p_local,
+                        const std::vector<double>       &x,
+                        const std::vector<unsigned int> &component,
+                        const FluidContext              &fc,
+                        const double                     cell_h,
                         const std::vector<std::pair<unsigned int, bool>> &faces,
-                        const CellIterator                              &cell,
-                        FEFaceValues<dim>                               &ffev,
-                        const StepContext                               &ctx,
-                        FullMatrix<double>                              &mass,
-                        FullMatrix<double>                              &laplace)
+                        const CellIterator                               &cell,
+                        FEFaceValues<dim>                                &ffev,
+                        const StepContext                                &ctx,
+                        FullMatrix<double>                               &mass,
+                        FullMatrix<double> &laplace)
     {
       const auto         cs = ctx.coordinates;
       const unsigned int np = p_local.size();
       const double       h  = cell_h / fc.velocity_degree;
       for (unsigned int q = 0; q < fev.n_quadrature_points; ++q)
         {
-          const Point<dim> &X = fev.quadrature_point(q);
+          const Point<dim>         &X = fev.quadrature_point(q);
           const PointFields<double> f =
             evaluate_fluid(fev, component, x, q, false);
-          const ALEGeometry<double> g = ale_geometry(f.grad_u, f.u[0], X[0], cs);
-          const double w   = fev.JxW(q) * geometric_weight(X, cs) * g.J;
-          const double rho = fc.density(f.phi);
-          const double mu  = fc.viscosity(f.phi);
-          const double nu_eff =
-            mu + fc.grad_div * (mu + rho * f.v.norm() * h);
+          const ALEGeometry<double> g =
+            ale_geometry(f.grad_u, f.u[0], X[0], cs);
+          const double w      = fev.JxW(q) * geometric_weight(X, cs) * g.J;
+          const double rho    = fc.density(f.phi);
+          const double mu     = fc.viscosity(f.phi);
+          const double nu_eff = mu + fc.grad_div * (mu + rho * f.v.norm() * h);
           for (unsigned int a = 0; a < np; ++a)
             {
               const Tensor<1, dim> ga =
@@ -645,7 +644,8 @@ namespace impinge
                 {
                   const Tensor<1, dim> gb = FluidKernels::spatial_gradient(
                     g.Finv, fev.shape_grad(p_local[b], q));
-                  mass(a, b) += w * Na * fev.shape_value(p_local[b], q) / nu_eff;
+                  mass(a, b) +=
+                    w * Na * fev.shape_value(p_local[b], q) / nu_eff;
                   laplace(a, b) += w * (ga * gb) / rho;
                 }
             }
@@ -679,28 +679,27 @@ namespace impinge
                        const double           gamma,
                        const double           coarse_h)
     {
-    const auto  &f = prm.fluid;
-    FluidContext c;
-    c.rho_l           = f.liquid_density;
-    c.rho_g           = f.gas_density;
-    c.mu_l            = f.liquid_viscosity;
-    c.mu_g            = f.gas_viscosity;
-    c.sigma           = f.surface_tension;
-    c.epsilon         = epsilon;
-    c.gamma           = gamma;
-    c.delta           = 1e-3 / epsilon;
-    c.supg            = f.supg;
-    c.grad_div        = f.grad_div;
-    c.backflow        = f.backflow;
-    c.p_open          = prm.boundary_conditions.open_pressure;
-    c.phi_inflow      = f.inflow_phase_field;
-    c.mesh_rows       = f.mesh_motion == "harmonic";
-    c.coarse_h        = coarse_h;
-    c.mesh_scale      = f.liquid_density / dt * coarse_h *
-                   coarse_h;
-    c.velocity_degree = prm.finite_elements.velocity_degree;
-    return c;
-  }
+      const auto  &f = prm.fluid;
+      FluidContext c;
+      c.rho_l           = f.liquid_density;
+      c.rho_g           = f.gas_density;
+      c.mu_l            = f.liquid_viscosity;
+      c.mu_g            = f.gas_viscosity;
+      c.sigma           = f.surface_tension;
+      c.epsilon         = epsilon;
+      c.gamma           = gamma;
+      c.delta           = 1e-3 / epsilon;
+      c.supg            = f.supg;
+      c.grad_div        = f.grad_div;
+      c.backflow        = f.backflow;
+      c.p_open          = prm.boundary_conditions.open_pressure;
+      c.phi_inflow      = f.inflow_phase_field;
+      c.mesh_rows       = f.mesh_motion == "harmonic";
+      c.coarse_h        = coarse_h;
+      c.mesh_scale      = f.liquid_density / dt * coarse_h * coarse_h;
+      c.velocity_degree = prm.finite_elements.velocity_degree;
+      return c;
+    }
 
 
 
@@ -708,20 +707,20 @@ namespace impinge
     make_context(const Parameters::All &prm, const double dt)
     {
       StepContext c;
-      c.coordinates       = prm.geometry.coordinate_system;
-      c.scheme            = prm.time_stepping.scheme;
-      c.quasi_static      = prm.time_stepping.quasi_static;
-      c.theta             = c.quasi_static ? 1. :
-                            c.scheme == TimeScheme::energy_conserving ?
-                                             0.5 :
-                                             prm.time_stepping.theta;
-      c.dt                = dt;
-      c.rho               = prm.solid.density;
-      c.lambda            = prm.solid.lambda();
-      c.mu                = prm.solid.mu();
-      c.c_p               = prm.solid.p_wave_speed();
-      c.c_s               = prm.solid.s_wave_speed();
-      c.gravity           = prm.physics.gravity;
+      c.coordinates  = prm.geometry.coordinate_system;
+      c.scheme       = prm.time_stepping.scheme;
+      c.quasi_static = prm.time_stepping.quasi_static;
+      c.theta        = c.quasi_static ? 1. :
+                       c.scheme == TimeScheme::energy_conserving ?
+                                        0.5 :
+                                        prm.time_stepping.theta;
+      c.dt           = dt;
+      c.rho          = prm.solid.density;
+      c.lambda       = prm.solid.lambda();
+      c.mu           = prm.solid.mu();
+      c.c_p          = prm.solid.p_wave_speed();
+      c.c_s          = prm.solid.s_wave_speed();
+      c.gravity      = prm.physics.gravity;
       return c;
     }
 
@@ -768,8 +767,8 @@ namespace impinge
     const StepContext  ctx = make_context(prm, dt);
     const FluidContext fc  = make_fluid_context(
       prm, dt, interface_thickness, mobility, coarse_cell_edge);
-    const auto        &bc  = prm.boundary_conditions;
-    const bool         pressure_matrices = with_matrix && has_fluid;
+    const auto &bc                = prm.boundary_conditions;
+    const bool  pressure_matrices = with_matrix && has_fluid;
 
     if (with_matrix)
       system_matrix = 0.;
@@ -792,7 +791,7 @@ namespace impinge
                             quadrature,
                             update_values | update_gradients |
                               (prm.fluid.supg ? update_hessians :
-                                                update_default) |
+                                                        update_default) |
                               update_quadrature_points | update_JxW_values);
     FEFaceValues<dim>     ffev(mapping,
                            fe,
@@ -812,8 +811,8 @@ namespace impinge
     for (unsigned int i = 0; i < n; ++i)
       if (component[i] == Layout::pressure)
         p_local.push_back(i);
-    const unsigned int                   np = p_local.size();
-    FullMatrix<double>                   cell_mass(np, np), cell_laplace(np, np);
+    const unsigned int np = p_local.size();
+    FullMatrix<double> cell_mass(np, np), cell_laplace(np, np);
     std::vector<types::global_dof_index> p_dofs(np);
 
     std::vector<types::global_dof_index> local_dofs(n);
@@ -828,8 +827,8 @@ namespace impinge
       {
         if (!cell->is_locally_owned())
           continue;
-        const bool solid = Geometry::is_solid(cell);
-        FEValues<dim> &cv = solid ? fev : fluid_fev;
+        const bool     solid = Geometry::is_solid(cell);
+        FEValues<dim> &cv    = solid ? fev : fluid_fev;
         cv.reinit(cell);
         cell->get_dof_indices(local_dofs);
         for (unsigned int i = 0; i < n; ++i)
@@ -910,16 +909,25 @@ namespace impinge
             if (pressure_matrices)
               {
                 for (unsigned int a = 0; a < np; ++a)
-                  p_dofs[a] = local_dofs[p_local[a]] -
-                              owned_partitioning[Layout::velocity_block].size() -
-                              owned_partitioning[Layout::displacement_block]
-                                .size();
+                  p_dofs[a] =
+                    local_dofs[p_local[a]] -
+                    owned_partitioning[Layout::velocity_block].size() -
+                    owned_partitioning[Layout::displacement_block].size();
                 cell_mass    = 0.;
                 cell_laplace = 0.;
                 if (!solid)
-                  schur_cell_matrices(
-                    fluid_fev, p_local, x, component, fc, cell_h, faces,
-                    cell, ffev, ctx, cell_mass, cell_laplace);
+                  schur_cell_matrices(fluid_fev,
+                                      p_local,
+                                      x,
+                                      component,
+                                      fc,
+                                      cell_h,
+                                      faces,
+                                      cell,
+                                      ffev,
+                                      ctx,
+                                      cell_mass,
+                                      cell_laplace);
                 pressure_constraints.distribute_local_to_global(cell_mass,
                                                                 p_dofs,
                                                                 pressure_mass);

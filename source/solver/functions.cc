@@ -120,7 +120,9 @@ namespace impinge
         const auto kv    = Utilities::split_string_list(s, '=');
         constants[kv[0]] = Utilities::string_to_double(kv[1]);
       }
-    phase_field.initialize("x,y", prm.initial_conditions.phase_field, constants);
+    phase_field.initialize("x,y",
+                           prm.initial_conditions.phase_field,
+                           constants);
   }
 
   Tensor<1, dim>
@@ -139,11 +141,11 @@ namespace impinge
     const auto dipole = [&](const Tensor<1, dim> &d, const Tensor<1, dim> &U) {
       const double rr = d.norm();
       if (axi)
-        return Tensor<1, dim>(-0.5 * std::pow(R, 3) *
-                              (U / std::pow(rr, 3) -
-                               3. * (U * d) * d / std::pow(rr, 5)));
-      return Tensor<1, dim>(-R * R *
-                            (U / (rr * rr) - 2. * (U * d) * d / std::pow(rr, 4)));
+        return Tensor<1, dim>(
+          -0.5 * std::pow(R, 3) *
+          (U / std::pow(rr, 3) - 3. * (U * d) * d / std::pow(rr, 5)));
+      return Tensor<1, dim>(
+        -R * R * (U / (rr * rr) - 2. * (U * d) * d / std::pow(rr, 4)));
     };
     Tensor<1, dim> v = dipole(d, U);
     if (ic.wall_image)

@@ -74,8 +74,7 @@ namespace impinge
         auxiliary.copy_from(Auu);
         auxiliary.add(theta_dt, Avu);
         // Convection makes the fluid's velocity block nonsymmetric.
-        use_ilu_v =
-          fluid && parameters.fluid_velocity_preconditioner == "ilu";
+        use_ilu_v = fluid && parameters.fluid_velocity_preconditioner == "ilu";
         if (use_ilu_v)
           ilu_v.initialize(Avv);
         else
@@ -93,9 +92,9 @@ namespace impinge
         ilu_phi.initialize(J.block(phase_field_block, phase_field_block));
         tmp_v.reinit(Avv.locally_owned_range_indices(),
                      J.get_mpi_communicator());
-        tmp_p.reinit(J.block(pressure_block, pressure_block)
-                       .locally_owned_range_indices(),
-                     J.get_mpi_communicator());
+        tmp_p.reinit(
+          J.block(pressure_block, pressure_block).locally_owned_range_indices(),
+          J.get_mpi_communicator());
       }
     else
       {

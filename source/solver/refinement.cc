@@ -7,11 +7,11 @@
 
 #include <deal.II/numerics/error_estimator.h>
 
-#include <algorithm>
-
 #include <impinge/geometry/mesh.h>
 #include <impinge/solver/block_preconditioner.h>
 #include <impinge/solver/simulator.h>
+
+#include <algorithm>
 
 namespace impinge
 {
@@ -122,8 +122,7 @@ namespace impinge
   Simulator::refine_initial_interface()
   {
     const auto &rp = prm.refinement;
-    for (unsigned int pass = rp.initial_global_refinements;
-         pass < rp.max_level;
+    for (unsigned int pass = rp.initial_global_refinements; pass < rp.max_level;
          ++pass)
       {
         setup_dofs();

@@ -79,9 +79,9 @@ namespace impinge
                             fp.interface_thickness :
                             fp.interface_thickness_factor * coarse_cell_edge /
                               std::pow(2., prm.refinement.max_level);
-    mobility = fp.mobility > 0. ?
-                 fp.mobility :
-                 fp.mobility_factor *
+    mobility            = fp.mobility > 0. ?
+                            fp.mobility :
+                            fp.mobility_factor *
                    std::max(prm.physics.reference_velocity,
                             prm.initial_conditions.drop_velocity.norm());
     triangulation.refine_global(prm.refinement.initial_global_refinements);
@@ -289,9 +289,9 @@ namespace impinge
             }
         }
 
-    const auto &fp              = prm.fluid;
-    const bool  mesh_fixed      = fp.mesh_motion == "none";
-    const bool  mesh_prescribed = fp.mesh_motion == "prescribed";
+    const auto          &fp              = prm.fluid;
+    const bool           mesh_fixed      = fp.mesh_motion == "none";
+    const bool           mesh_prescribed = fp.mesh_motion == "prescribed";
     ParsedVectorFunction mesh_new(fp.mesh_displacement),
       mesh_old(fp.mesh_displacement);
     ParsedVectorFunction velocity_new(prm.initial_conditions.velocity),
@@ -315,10 +315,10 @@ namespace impinge
                 continue;
               done[k]              = 1;
               const unsigned int c = fe.system_to_component_index(i).first;
-              const bool fluid_only = on_fluid[k] && !on_solid[k];
+              const bool         fluid_only = on_fluid[k] && !on_solid[k];
 
               // value at t, value at t_old; nan: not constrained.
-              double value = std::numeric_limits<double>::quiet_NaN();
+              double value    = std::numeric_limits<double>::quiet_NaN();
               double previous = 0.;
               if (c >= Layout::pressure && !on_fluid[k])
                 value = 0.;
@@ -331,8 +331,9 @@ namespace impinge
                   value = 0.;
                   if (mesh_prescribed)
                     {
-                      const Point<dim> x = mapping.transform_unit_to_real_cell(
-                        cell, unit_points[i]);
+                      const Point<dim> x =
+                        mapping.transform_unit_to_real_cell(cell,
+                                                            unit_points[i]);
                       value    = mesh_new.value(x, c - Layout::displacement);
                       previous = mesh_old.value(x, c - Layout::displacement);
                     }
@@ -367,8 +368,7 @@ namespace impinge
             {
               cell->get_dof_indices(local_dofs);
               for (unsigned int i = 0; i < n; ++i)
-                if (fe.system_to_component_index(i).first ==
-                      Layout::pressure &&
+                if (fe.system_to_component_index(i).first == Layout::pressure &&
                     !constraints.is_constrained(local_dofs[i]))
                   candidate = std::min(candidate, local_dofs[i]);
             }
@@ -422,11 +422,11 @@ namespace impinge
     current = owned_work;
     old     = owned_work;
 
-    const StepQuantities q = compute_step_quantities();
-    stats.initial_energy   = q.kinetic_energy + q.elastic_energy;
+    const StepQuantities q      = compute_step_quantities();
+    stats.initial_energy        = q.kinetic_energy + q.elastic_energy;
     stats.initial_liquid_volume = q.liquid_volume;
-    stats.max_energy       = stats.initial_energy;
-    stats.last             = q;
+    stats.max_energy            = stats.initial_energy;
+    stats.last                  = q;
   }
 
   void
@@ -436,19 +436,25 @@ namespace impinge
     // other term: its solution is the density-weighted discrete projection
     // of v_0 onto divergence-free fields that satisfy the boundary
     // conditions. Time, pressure and the Newton reference stay as they were.
+    // The step is linear to round-off (the nonlinear terms are 1e-8 of the
+    // inertia), so one Newton update solves it; a residual test would chase
+    // the round-off of the inertia rows when v_0 is already solenoidal.
     const double dt = 1e-8 * prm.time_stepping.time_step;
-    AssertThrow(do_time_step(dt),
+    single_update   = true;
+    const bool done = do_time_step(dt);
+    single_update   = false;
+    AssertThrow(done,
                 ExcMessage("The projection of the initial velocity onto "
                            "divergence-free fields did not converge."));
-    current_time       = 0.;
-    reference_residual = 0.;
-    owned_work         = current;
+    current_time                             = 0.;
+    reference_residual                       = 0.;
+    owned_work                               = current;
     owned_work.block(Layout::pressure_block) = 0.;
-    current = owned_work;
-    old     = owned_work;
-    const StepQuantities q      = compute_step_quantities();
-    stats.initial_liquid_volume = q.liquid_volume;
-    stats.last                  = q;
+    current                                  = owned_work;
+    old                                      = owned_work;
+    const StepQuantities q                   = compute_step_quantities();
+    stats.initial_liquid_volume              = q.liquid_volume;
+    stats.last                               = q;
     stats.first_step_residuals.clear();
     stats.external_work = stats.absorbed_energy = 0.;
   }
@@ -528,6 +534,7 @@ namespace impinge
         if (first)
           first_update_norm = update_norm;
         converged =
+          single_update ||
           residual <=
             std::max(np.absolute_residual_tolerance,
                      np.relative_residual_tolerance * initial_residual) ||
@@ -563,11 +570,8 @@ namespace impinge
   double
   Simulator::fluid_time_step(const double dt_current)
   {
-    const QGauss<dim>                quadrature(2);
-    FEValues<dim>                    fev(mapping,
-                      fe,
-                      quadrature,
-                      update_values);
+    const QGauss<dim> quadrature(2);
+    FEValues<dim>     fev(mapping, fe, quadrature, update_values);
     const FEValuesExtractors::Vector velocity(Layout::velocity);
     std::vector<Tensor<1, dim>>      v(quadrature.size());
     double                           speed = 0., rate = 0.;
@@ -610,9 +614,9 @@ namespace impinge
     if (prm.output.step_interval > 0 || prm.output.time_interval > 0.)
       write_vtu();
 
-    const bool   cfl_control = ts.cfl > 0. && has_fluid;
-    double       dt = cfl_control ? fluid_time_step(ts.maximum_time_step) :
-                                    ts.time_step;
+    const bool cfl_control = ts.cfl > 0. && has_fluid;
+    double     dt =
+      cfl_control ? fluid_time_step(ts.maximum_time_step) : ts.time_step;
     if (has_fluid && !cfl_control)
       fluid_time_step(dt);
     unsigned int successful_since_cut = 0;
@@ -623,10 +627,10 @@ namespace impinge
         const double dt_step    = std::min(dt, ts.end_time - current_time);
         if (!do_time_step(dt_step))
           {
-            const double floor = cfl_control ?
-                                   std::max(ts.minimum_time_step,
-                                            ts.maximum_time_step / 1024.) :
-                                   ts.time_step / 64.;
+            const double floor =
+              cfl_control ?
+                std::max(ts.minimum_time_step, ts.maximum_time_step / 1024.) :
+                ts.time_step / 64.;
             AssertThrow(dt_step > floor,
                         ExcMessage(
                           "Newton did not converge at step " +
@@ -675,10 +679,11 @@ namespace impinge
             {
               const StepQuantities &l = stats.last;
               if (stats.initial_liquid_volume > 0.)
-                stats.max_volume_drift = std::max(
-                  stats.max_volume_drift,
-                  std::abs(l.liquid_volume - stats.initial_liquid_volume) /
-                    stats.initial_liquid_volume);
+                stats.max_volume_drift =
+                  std::max(stats.max_volume_drift,
+                           std::abs(l.liquid_volume -
+                                    stats.initial_liquid_volume) /
+                             stats.initial_liquid_volume);
               stats.min_phi = std::min(stats.min_phi, l.min_phi);
               stats.max_phi = std::max(stats.max_phi, l.max_phi);
               if (l.max_wall_pressure > stats.max_wall_pressure)

@@ -125,12 +125,12 @@ namespace impinge
       /** Velocity scale gamma of the interface regularisation [m/s]; 0:
        * the factor below times the largest fluid speed of the last step
        * (at least the reference velocity). */
-      double mobility        = 0.;
-      double mobility_factor = 1.; ///< [-]
-      bool   supg            = true;
-      double grad_div        = 0.;  ///< gamma_gd / (mu + rho |v| h) [-]
-      double backflow        = 1.;  ///< beta of the backflow term [-]
-      std::string mesh_motion = "none"; ///< none|prescribed|harmonic
+      double         mobility        = 0.;
+      double         mobility_factor = 1.; ///< [-]
+      bool           supg            = true;
+      double         grad_div        = 0.; ///< gamma_gd / (mu + rho |v| h) [-]
+      double         backflow        = 1.; ///< beta of the backflow term [-]
+      std::string    mesh_motion     = "none"; ///< none|prescribed|harmonic
       VectorFunction mesh_displacement; ///< [m], mesh motion = prescribed
       /** The fluid velocity is the <Initial conditions/Velocity> function at
        * every time: only the phase field is solved (advection tests). */
@@ -214,13 +214,13 @@ namespace impinge
     /** Subsection "Mesh refinement". */
     struct Refinement
     {
-      unsigned int                  initial_global_refinements = 2;
-      unsigned int                  min_level                  = 0;
-      unsigned int                  max_level                  = 6;
-      double                        refine_fraction            = 0.3;
-      double                        coarsen_fraction           = 0.05;
-      unsigned int                  interval    = 0; ///< steps; 0: never
-      std::string                   kelly_field = "displacement";
+      unsigned int initial_global_refinements = 2;
+      unsigned int min_level                  = 0;
+      unsigned int max_level                  = 6;
+      double       refine_fraction            = 0.3;
+      double       coarsen_fraction           = 0.05;
+      unsigned int interval                   = 0; ///< steps; 0: never
+      std::string  kelly_field                = "displacement";
       /** Cells holding phi in [band, 1 - band] go to the maximum level. */
       bool         interface_refinement = false;
       double       interface_band       = 0.01; ///< [-]
@@ -243,7 +243,7 @@ namespace impinge
       std::set<dealii::types::boundary_id> prescribed;
       /** Fluid open boundaries: traction -p_open n, backflow term. */
       std::set<dealii::types::boundary_id> open;
-      double                               open_pressure = 0.; ///< [Pa]
+      double                               open_pressure = 0.;    ///< [Pa]
       VectorFunction                       traction_function;     ///< [Pa]
       VectorFunction                       displacement_function; ///< [m]
       VectorFunction                       velocity_function;     ///< [m/s]
@@ -257,14 +257,14 @@ namespace impinge
     /** Subsection "Initial conditions". */
     struct InitialConditions
     {
-      VectorFunction displacement; ///< [m]
-      VectorFunction velocity;     ///< [m/s]
+      VectorFunction displacement;      ///< [m]
+      VectorFunction velocity;          ///< [m/s]
       std::string    phase_field = "0"; ///< phi(x, y), muparser
       std::string    phase_field_constants;
       /** A drop (sphere in axisymmetric, circle in planar) of this radius
        * [m] replaces phi and the fluid velocity; 0: no drop. */
-      double             drop_radius = 0.;
-      dealii::Point<dim> drop_center;   ///< [m]
+      double                 drop_radius = 0.;
+      dealii::Point<dim>     drop_center;   ///< [m]
       dealii::Tensor<1, dim> drop_velocity; ///< [m/s]
       /** Mirror the potential flow at y = 0 so that the wall sees no
        * normal velocity. */

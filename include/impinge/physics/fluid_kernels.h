@@ -34,12 +34,12 @@ namespace impinge
     inverse_deformation_gradient(const Tensor<2, 3, Number> &F)
     {
       Tensor<2, 3, Number> Fi;
-      const Number det2 = F[0][0] * F[1][1] - F[0][1] * F[1][0];
-      Fi[0][0]          = F[1][1] / det2;
-      Fi[1][1]          = F[0][0] / det2;
-      Fi[0][1]          = -F[0][1] / det2;
-      Fi[1][0]          = -F[1][0] / det2;
-      Fi[2][2]          = 1. / F[2][2];
+      const Number         det2 = F[0][0] * F[1][1] - F[0][1] * F[1][0];
+      Fi[0][0]                  = F[1][1] / det2;
+      Fi[1][1]                  = F[0][0] / det2;
+      Fi[0][1]                  = -F[0][1] / det2;
+      Fi[1][0]                  = -F[1][0] / det2;
+      Fi[2][2]                  = 1. / F[2][2];
       return Fi;
     }
 

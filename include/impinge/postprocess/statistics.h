@@ -22,21 +22,21 @@ namespace impinge
 
     // Fluid (zero without fluid cells). Volumes and energies are per unit
     // depth in planar, over the full circle in axisymmetric.
-    double liquid_volume        = 0.; ///< int phi dx [m^3]
-    double fluid_kinetic_energy = 0.; ///< [J]
-    double max_wall_pressure    = 0.; ///< on <Output/Wall boundary id> [Pa]
-    double wall_force           = 0.; ///< normal force on the wall [N]
-    double wetted_radius        = 0.; ///< largest x on the wall, phi > 1/2 [m]
-    double max_radial_velocity  = 0.; ///< max v_x [m/s]
-    double max_fluid_speed      = 0.; ///< max |v| in the fluid [m/s]
-    double max_pressure         = 0.; ///< max p in the fluid [Pa]
-    double min_pressure         = 0.; ///< min p in the fluid [Pa]
+    double liquid_volume        = 0.;  ///< int phi dx [m^3]
+    double fluid_kinetic_energy = 0.;  ///< [J]
+    double max_wall_pressure    = 0.;  ///< on <Output/Wall boundary id> [Pa]
+    double wall_force           = 0.;  ///< normal force on the wall [N]
+    double wetted_radius        = 0.;  ///< largest x on the wall, phi > 1/2 [m]
+    double max_radial_velocity  = 0.;  ///< max v_x [m/s]
+    double max_fluid_speed      = 0.;  ///< max |v| in the fluid [m/s]
+    double max_pressure         = 0.;  ///< max p in the fluid [Pa]
+    double min_pressure         = 0.;  ///< min p in the fluid [Pa]
     double min_phi = 0., max_phi = 0.; ///< extrema at quadrature points
-    double centroid_y       = 0.; ///< int phi y / int phi [m]
-    double phase_velocity_y = 0.; ///< int phi v_y / int phi [m/s]
+    double centroid_y       = 0.;      ///< int phi y / int phi [m]
+    double phase_velocity_y = 0.;      ///< int phi v_y / int phi [m/s]
     /** int |grad phi| dx: the interface length (planar) or area. */
     double interface_measure = 0.;
-    double circularity       = 0.; ///< perimeter of the equal-area circle / length
+    double circularity = 0.; ///< perimeter of the equal-area circle / length
   };
 
   /** What a run accumulates over its steps. */
@@ -62,13 +62,13 @@ namespace impinge
     /** Residual norms of the Newton iterations of the first step. */
     std::vector<double> first_step_residuals;
 
-    double initial_liquid_volume   = 0.;  ///< [m^3]
-    double max_volume_drift        = 0.;  ///< max |V - V_0| / V_0 [-]
-    double min_phi                 = 1e300; ///< over the run
-    double max_phi                 = -1e300;
-    double max_wall_pressure       = 0.;  ///< over the run [Pa]
+    double initial_liquid_volume     = 0.;    ///< [m^3]
+    double max_volume_drift          = 0.;    ///< max |V - V_0| / V_0 [-]
+    double min_phi                   = 1e300; ///< over the run
+    double max_phi                   = -1e300;
+    double max_wall_pressure         = 0.; ///< over the run [Pa]
     double time_of_max_wall_pressure = 0.; ///< [s]
-    double first_step_max_pressure = 0.;  ///< [Pa]
+    double first_step_max_pressure   = 0.; ///< [Pa]
     double max_rise_velocity = 0., time_of_max_rise_velocity = 0.;
     double min_circularity = 1e300, time_of_min_circularity = 0.;
   };

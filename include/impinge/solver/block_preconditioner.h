@@ -10,7 +10,6 @@
 
 #include <memory>
 
-
 #include <Epetra_MultiVector.h>
 
 namespace impinge
@@ -60,17 +59,16 @@ namespace impinge
      * @param velocity_components  for each locally owned row of the velocity
      *        (and displacement) block, the vector component it belongs to.
      */
-    BlockPreconditioner(const BlockMatrix                    &J,
-                        double                                theta_dt,
-                        bool                                  quasi_static,
-                        const Parameters::LinearSolver       &parameters,
-                        const Epetra_MultiVector             &rigid_body_modes,
-                        const std::vector<std::vector<bool>> &constant_modes,
-                        const dealii::TrilinosWrappers::SparseMatrix
-                                    *pressure_mass    = nullptr,
-                        const dealii::TrilinosWrappers::SparseMatrix
-                                    *pressure_laplace = nullptr,
-                        double       dt               = 1.);
+    BlockPreconditioner(
+      const BlockMatrix                            &J,
+      double                                        theta_dt,
+      bool                                          quasi_static,
+      const Parameters::LinearSolver               &parameters,
+      const Epetra_MultiVector                     &rigid_body_modes,
+      const std::vector<std::vector<bool>>         &constant_modes,
+      const dealii::TrilinosWrappers::SparseMatrix *pressure_mass    = nullptr,
+      const dealii::TrilinosWrappers::SparseMatrix *pressure_laplace = nullptr,
+      double                                        dt               = 1.);
 
     void
     vmult(BlockVector &dst, const BlockVector &src) const;

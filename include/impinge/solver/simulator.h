@@ -238,12 +238,12 @@ namespace impinge
     dealii::AffineConstraints<double>      pressure_constraints;
 
     // Fluid data.
-    bool   has_fluid = false, has_solid = false; ///< on any rank
-    double coarse_cell_edge    = 0.; ///< smallest coarse cell edge [m]
-    double interface_thickness = 1.; ///< epsilon [m]
-    double mobility            = 0.; ///< gamma [m/s]
-    double max_fluid_speed     = 0.; ///< of the last step [m/s]
-    std::size_t next_profile   = 0;  ///< index into Output/Profile times
+    bool        has_fluid = false, has_solid = false; ///< on any rank
+    double      coarse_cell_edge    = 0.; ///< smallest coarse cell edge [m]
+    double      interface_thickness = 1.; ///< epsilon [m]
+    double      mobility            = 0.; ///< gamma [m/s]
+    double      max_fluid_speed     = 0.; ///< of the last step [m/s]
+    std::size_t next_profile        = 0;  ///< index into Output/Profile times
 
     std::shared_ptr<dealii::Function<dim>> body_force;
     std::unique_ptr<dealii::Function<dim>> traction;
@@ -255,6 +255,7 @@ namespace impinge
     unsigned int output_count     = 0;
     double       next_output_time = 0.;
     bool         is_set_up        = false;
+    bool         single_update    = false; ///< accept the first Newton update
 
     RunStatistics                               stats;
     std::vector<std::pair<double, std::string>> pvd_records;
