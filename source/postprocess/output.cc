@@ -466,9 +466,15 @@ namespace impinge
           << " per step), " << s.linear_iterations
           << " linear iterations, peak memory " << std::fixed
           << std::setprecision(1) << mem << " MB per rank" << std::defaultfloat
-          << std::setprecision(6) << "\n  energy " << E1
-          << " J, relative energy balance error " << energy_error
-          << ", max von Mises " << s.max_von_mises << " Pa" << std::endl;
+          << std::setprecision(6);
+    if (has_solid)
+      pcout << "\n  solid energy " << E1 << " J, relative energy balance error "
+            << energy_error << ", max von Mises " << s.max_von_mises << " Pa";
+    if (has_fluid)
+      pcout << "\n  liquid volume drift " << s.max_volume_drift << ", phi in ["
+            << s.min_phi << ", " << s.max_phi << "], max wall pressure "
+            << s.max_wall_pressure << " Pa";
+    pcout << std::endl;
 
     // One machine-readable line for contrib/benchmark_substrate.sh.
     {
@@ -498,34 +504,40 @@ namespace impinge
         << "steps: " << s.steps << '\n'
         << "final time [s]: " << sci(current_time) << '\n'
         << "cells: " << triangulation.n_global_active_cells() << '\n'
-        << "DoFs: " << dofs.n_dofs() << '\n'
-        << "initial energy [J]: " << sci(s.initial_energy) << '\n'
-        << "final kinetic energy [J]: " << sci(s.last.kinetic_energy) << '\n'
-        << "final elastic energy [J]: " << sci(s.last.elastic_energy) << '\n'
-        << "external work [J]: " << sci(s.external_work) << '\n'
-        << "absorbed energy [J]: " << sci(s.absorbed_energy) << '\n'
-        << "energy change by mesh adaptation [J]: "
-        << sci(s.adaptation_energy, 2) << '\n';
+        << "DoFs: " << dofs.n_dofs() << '\n';
     const bool quasi_static = prm.time_stepping.quasi_static;
-    if (!quasi_static)
-      out << "energy balance holds to 1e-6 (relative): "
-          << (energy_error < 1e-6 ? "yes" : "NO") << '\n';
-    if (!prm.boundary_conditions.absorbing.empty() && !quasi_static)
+    if (has_solid)
       {
-        if (s.external_work + s.initial_energy > 0.)
-          out << "absorbed fraction of the input energy: " << std::fixed
-              << std::setprecision(3)
-              << s.absorbed_energy / (s.external_work + s.initial_energy)
-              << std::defaultfloat << '\n';
-        out << "time of peak absorbed power [s]: "
-            << sci(s.time_of_peak_absorbed_power, 3) << '\n';
+        out << "initial energy [J]: " << sci(s.initial_energy) << '\n'
+            << "final kinetic energy [J]: " << sci(s.last.kinetic_energy)
+            << '\n'
+            << "final elastic energy [J]: " << sci(s.last.elastic_energy)
+            << '\n'
+            << "external work [J]: " << sci(s.external_work) << '\n'
+            << "absorbed energy [J]: " << sci(s.absorbed_energy) << '\n'
+            << "energy change by mesh adaptation [J]: "
+            << sci(s.adaptation_energy, 2) << '\n';
+        if (!quasi_static)
+          out << "energy balance holds to 1e-6 (relative): "
+              << (energy_error < 1e-6 ? "yes" : "NO") << '\n';
+        if (!prm.boundary_conditions.absorbing.empty() && !quasi_static)
+          {
+            if (s.external_work + s.initial_energy > 0.)
+              out << "absorbed fraction of the input energy: " << std::fixed
+                  << std::setprecision(3)
+                  << s.absorbed_energy / (s.external_work + s.initial_energy)
+                  << std::defaultfloat << '\n';
+            out << "time of peak absorbed power [s]: "
+                << sci(s.time_of_peak_absorbed_power, 3) << '\n';
+          }
+        out << "max von Mises over the run [Pa]: " << sci(s.max_von_mises, 3)
+            << '\n'
+            << "max |u| over the run [m]: " << sci(s.max_displacement, 3)
+            << '\n'
+            << "mean Cauchy stress [Pa] (rr, zz, rz, tt): " << sci(m[0][0], 4)
+            << ' ' << sci(m[1][1], 4) << ' ' << sci(m[0][1], 4) << ' '
+            << sci(m[2][2], 4) << '\n';
       }
-    out << "max von Mises over the run [Pa]: " << sci(s.max_von_mises, 3)
-        << '\n'
-        << "max |u| over the run [m]: " << sci(s.max_displacement, 3) << '\n'
-        << "mean Cauchy stress [Pa] (rr, zz, rz, tt): " << sci(m[0][0], 4)
-        << ' ' << sci(m[1][1], 4) << ' ' << sci(m[0][1], 4) << ' '
-        << sci(m[2][2], 4) << '\n';
 
     if (has_fluid)
       {
