@@ -2,7 +2,9 @@
 """Figures of doc/fluid-validation.md from the output folders of the fluid
 runs. Usage:
   contrib/plot_fluid.py droplet DIR     # prm/droplet_impact_rigid.prm output
-  contrib/plot_fluid.py bubble DIR      # rising bubble (tests/rising_bubble)
+  contrib/plot_fluid.py bubble DIR      # prm/rising_bubble.prm output
+  contrib/plot_fluid.py resolution DIR1 LABEL1 DIR2 LABEL2 ...
+                                        # wall pressure of several droplet runs
 Writes PNG files into doc/figures/."""
 import csv
 import glob
@@ -76,6 +78,22 @@ def bubble(folder):
     fig.savefig(os.path.join(FIG, "rising_bubble.png"), dpi=120)
 
 
+def resolution(*args):
+    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    for folder, label in zip(args[0::2], args[1::2]):
+        ts = read(os.path.join(folder, "time_series.csv"))
+        ax.plot(ts["t_star"], [p / 143e6 for p in ts["max_wall_pressure"]],
+                label=label)
+    ax.set_xlabel("t*")
+    ax.set_ylabel("max wall pressure p*")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(FIG, "droplet_rigid_resolution.png"), dpi=120)
+
+
 if __name__ == "__main__":
     os.makedirs(FIG, exist_ok=True)
-    {"droplet": droplet, "bubble": bubble}[sys.argv[1]](sys.argv[2])
+    if sys.argv[1] == "resolution":
+        resolution(*sys.argv[2:])
+    else:
+        {"droplet": droplet, "bubble": bubble}[sys.argv[1]](sys.argv[2])
