@@ -559,44 +559,45 @@ namespace impinge
         }
     }
 
-    /** The boundary faces of a cell that carry a traction or a dashpot, as
+    /** The boundary faces of a cell whose id is in @p first or @p second,
+     * as (face index, id in @p first). */
+    template <typename CellIterator>
+    std::vector<std::pair<unsigned int, bool>>
+    boundary_faces(const CellIterator                         &cell,
+                   const std::set<dealii::types::boundary_id> &first,
+                   const std::set<dealii::types::boundary_id> &second)
+    {
+      std::vector<std::pair<unsigned int, bool>> faces;
+      for (const auto f : cell->face_indices())
+        if (cell->face(f)->at_boundary())
+          {
+            const auto id = cell->face(f)->boundary_id();
+            if (first.count(id))
+              faces.emplace_back(f, true);
+            else if (second.count(id))
+              faces.emplace_back(f, false);
+          }
+      return faces;
+    }
+
+    /** The faces of a solid cell that carry a traction or a dashpot, as
      * (face index, absorbing). */
     template <typename CellIterator>
     std::vector<std::pair<unsigned int, bool>>
     loaded_faces(const CellIterator                   &cell,
                  const Parameters::BoundaryConditions &bc)
     {
-      std::vector<std::pair<unsigned int, bool>> faces;
-      for (const auto f : cell->face_indices())
-        if (cell->face(f)->at_boundary())
-          {
-            const auto id = cell->face(f)->boundary_id();
-            if (bc.absorbing.count(id))
-              faces.emplace_back(f, true);
-            else if (bc.traction.count(id))
-              faces.emplace_back(f, false);
-          }
-      return faces;
+      return boundary_faces(cell, bc.absorbing, bc.traction);
     }
 
-    /** The boundary faces of a fluid cell with fluid face terms, as (face
-     * index, open): open boundaries and prescribed-velocity inflow. */
+    /** The faces of a fluid cell with fluid face terms, as (face index,
+     * open): open boundaries and prescribed-velocity inflow. */
     template <typename CellIterator>
     std::vector<std::pair<unsigned int, bool>>
     fluid_faces(const CellIterator                   &cell,
                 const Parameters::BoundaryConditions &bc)
     {
-      std::vector<std::pair<unsigned int, bool>> faces;
-      for (const auto f : cell->face_indices())
-        if (cell->face(f)->at_boundary())
-          {
-            const auto id = cell->face(f)->boundary_id();
-            if (bc.open.count(id))
-              faces.emplace_back(f, true);
-            else if (bc.prescribed.count(id))
-              faces.emplace_back(f, false);
-          }
-      return faces;
+      return boundary_faces(cell, bc.open, bc.prescribed);
     }
 
     /**
