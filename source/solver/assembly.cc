@@ -228,7 +228,7 @@ namespace impinge
       const bool   axi    = cs == CoordinateSystem::axisymmetric;
       const double dt     = ctx.dt;
       const double h      = cell_h / fc.velocity_degree;
-      const double mesh_k = fc.mesh_scale * std::pow(fc.coarse_h / cell_h, 1.);
+      const double mesh_k = fc.mesh_scale * fc.coarse_h / cell_h;
       for (auto &r : R)
         r = 0.;
 

@@ -11,21 +11,31 @@ namespace impinge
 {
   using namespace dealii;
 
+  namespace
+  {
+    /** 'a=1, b=2' (checked when the parameters were read) plus pi. */
+    std::map<std::string, double>
+    parse_constants(const std::string &text)
+    {
+      std::map<std::string, double> constants = {{"pi", numbers::PI},
+                                                 {"Pi", numbers::PI}};
+      for (const auto &s : Utilities::split_string_list(text, ','))
+        {
+          const auto kv    = Utilities::split_string_list(s, '=');
+          constants[kv[0]] = Utilities::string_to_double(kv[1]);
+        }
+      return constants;
+    }
+  } // namespace
+
   ParsedVectorFunction::ParsedVectorFunction(
     const Parameters::VectorFunction &f)
     : Function<dim>(dim)
     , parser(dim)
   {
-    std::map<std::string, double> constants = {{"pi", numbers::PI},
-                                               {"Pi", numbers::PI}};
-    for (const auto &s : Utilities::split_string_list(f.constants, ','))
-      {
-        const auto kv    = Utilities::split_string_list(s, '=');
-        constants[kv[0]] = Utilities::string_to_double(kv[1]);
-      }
     parser.initialize("x,y,t",
                       Utilities::split_string_list(f.expression, ';'),
-                      constants,
+                      parse_constants(f.constants),
                       true);
   }
 
@@ -112,17 +122,10 @@ namespace impinge
     , velocity(prm.initial_conditions.velocity)
     , phase_field(1)
   {
-    std::map<std::string, double> constants = {{"pi", numbers::PI},
-                                               {"Pi", numbers::PI}};
-    for (const auto &s : Utilities::split_string_list(
-           prm.initial_conditions.phase_field_constants, ','))
-      {
-        const auto kv    = Utilities::split_string_list(s, '=');
-        constants[kv[0]] = Utilities::string_to_double(kv[1]);
-      }
     phase_field.initialize("x,y",
                            prm.initial_conditions.phase_field,
-                           constants);
+                           parse_constants(
+                             prm.initial_conditions.phase_field_constants));
   }
 
   Tensor<1, dim>

@@ -586,9 +586,8 @@ namespace impinge
           speed = std::max(speed, s);
           rate  = std::max(rate, s / cell->minimum_vertex_distance());
         }
-    speed           = Utilities::MPI::max(speed, mpi_communicator);
-    rate            = Utilities::MPI::max(rate, mpi_communicator);
-    max_fluid_speed = speed;
+    speed = Utilities::MPI::max(speed, mpi_communicator);
+    rate  = Utilities::MPI::max(rate, mpi_communicator);
     if (prm.fluid.mobility == 0.)
       mobility = prm.fluid.mobility_factor *
                  std::max(speed, prm.physics.reference_velocity);

@@ -242,7 +242,6 @@ namespace impinge
     double      coarse_cell_edge    = 0.; ///< smallest coarse cell edge [m]
     double      interface_thickness = 1.; ///< epsilon [m]
     double      mobility            = 0.; ///< gamma [m/s]
-    double      max_fluid_speed     = 0.; ///< of the last step [m/s]
     std::size_t next_profile        = 0;  ///< index into Output/Profile times
 
     std::shared_ptr<dealii::Function<dim>> body_force;
