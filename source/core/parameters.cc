@@ -573,6 +573,13 @@ namespace impinge
                         "Cell layers added around the band [-]; with the "
                         "refinement interval they keep the interface inside "
                         "the fine band between adaptations.");
+      prm.declare_entry("Interface level",
+                        "0",
+                        Patterns::Integer(0, 30),
+                        "Refinement level of the interface band [-]; 0 means "
+                        "<Maximum level>. A lower value leaves the finest "
+                        "level to the refinement regions, e.g. the contact "
+                        "zone of an impact.");
       prm.leave_subsection();
     }
 
@@ -590,6 +597,7 @@ namespace impinge
       interface_refinement   = prm.get_bool("Interface refinement");
       interface_band         = prm.get_double("Interface band");
       interface_layers       = prm.get_integer("Interface layers");
+      interface_level        = prm.get_integer("Interface level");
       kelly_field            = prm.get("Kelly field");
       const std::string text = prm.get("Refinement regions");
       prm.leave_subsection();
@@ -597,6 +605,11 @@ namespace impinge
       if (min_level > max_level)
         input_error("Mesh refinement/Minimum level",
                     "is larger than <Maximum level>.");
+      if (interface_level == 0)
+        interface_level = max_level;
+      if (interface_level < min_level || interface_level > max_level)
+        input_error("Mesh refinement/Interface level",
+                    "lies outside [<Minimum level>, <Maximum level>].");
       if (refine_fraction + coarsen_fraction > 1.)
         input_error("Mesh refinement/Refine fraction",
                     "plus <Coarsen fraction> exceeds 1.");
@@ -947,11 +960,12 @@ namespace impinge
                         Patterns::Double(0.),
                         "epsilon of the profile phi = 1/(1 + exp(d/epsilon)) "
                         "[m]; 0: <Interface thickness factor> times the "
-                        "finest cell edge (coarse edge / 2^Maximum level).");
+                        "edge of the interface cells (coarse edge / "
+                        "2^<Interface level>).");
       prm.declare_entry("Interface thickness factor",
                         "0.5",
                         Patterns::Double(0.),
-                        "epsilon / finest cell edge [-], if <Interface "
+                        "epsilon / interface cell edge [-], if <Interface "
                         "thickness> = 0.");
       prm.declare_entry("Mobility",
                         "0",

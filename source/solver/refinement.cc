@@ -110,8 +110,10 @@ namespace impinge
           cell->clear_coarsen_flag();
           if (marked[cell->active_cell_index()])
             {
-              if (level < rp.max_level)
+              if (level < rp.interface_level)
                 cell->set_refine_flag();
+              else if (coarsen_elsewhere && level > rp.interface_level)
+                cell->set_coarsen_flag();
             }
           else if (coarsen_elsewhere && level > rp.min_level)
             cell->set_coarsen_flag();

@@ -78,7 +78,7 @@ namespace impinge
     interface_thickness = fp.interface_thickness > 0. ?
                             fp.interface_thickness :
                             fp.interface_thickness_factor * coarse_cell_edge /
-                              std::pow(2., prm.refinement.max_level);
+                              std::pow(2., prm.refinement.interface_level);
     mobility            = fp.mobility > 0. ?
                             fp.mobility :
                             fp.mobility_factor *

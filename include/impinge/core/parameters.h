@@ -225,6 +225,10 @@ namespace impinge
       bool         interface_refinement = false;
       double       interface_band       = 0.01; ///< [-]
       unsigned int interface_layers     = 2;    ///< cells around the band
+      /// Level of the interface band [-]; 0 means <Maximum level>. Lower
+      /// than the maximum, the finest level is left to the refinement
+      /// regions (a contact zone finer than the rest of the interface).
+      unsigned int                  interface_level = 0;
       std::vector<RefinementRegion> regions;
 
       static void
