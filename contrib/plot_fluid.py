@@ -26,7 +26,7 @@ def read(path):
     return {k: [float(r[k]) for r in rows] for k in rows[0]}
 
 
-def droplet(folder):
+def droplet(folder, name="droplet_rigid"):
     ts = read(os.path.join(folder, "time_series.csv"))
     p_wh, R, V0 = 143e6, 250e-6, 100.0
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
@@ -41,7 +41,7 @@ def droplet(folder):
     ax[1].set_xlabel("t*")
     ax[1].legend()
     fig.tight_layout()
-    fig.savefig(os.path.join(FIG, "droplet_rigid_history.png"), dpi=120)
+    fig.savefig(os.path.join(FIG, name + "_history.png"), dpi=120)
 
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
     for path in sorted(glob.glob(os.path.join(folder, "profile_wall_*.csv"))):
@@ -57,7 +57,7 @@ def droplet(folder):
     ax[1].set_ylabel("V_r* at the wall line")
     ax[0].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(os.path.join(FIG, "droplet_rigid_profiles.png"), dpi=120)
+    fig.savefig(os.path.join(FIG, name + "_profiles.png"), dpi=120)
 
 
 def bubble(folder):
@@ -96,4 +96,4 @@ if __name__ == "__main__":
     if sys.argv[1] == "resolution":
         resolution(*sys.argv[2:])
     else:
-        {"droplet": droplet, "bubble": bubble}[sys.argv[1]](sys.argv[2])
+        {"droplet": droplet, "bubble": bubble}[sys.argv[1]](*sys.argv[2:])

@@ -282,6 +282,13 @@ namespace impinge
                         "Time [s] at which t* = 0. Negative: the geometric "
                         "contact time of the drop, gap / V0 (0 without a "
                         "drop).");
+      prm.declare_entry("Coupling",
+                        "two-way",
+                        Patterns::Selection("two-way|rigid"),
+                        "With fluid and solid cells: two-way solves fluid, "
+                        "mesh motion and solid in one Newton system; rigid "
+                        "holds the solid at rest (v = u = 0 on its DoFs), a "
+                        "no-slip substrate.");
       prm.leave_subsection();
     }
 
@@ -297,6 +304,7 @@ namespace impinge
       reference_velocity = prm.get_double("Reference velocity");
       reference_pressure = prm.get_double("Reference pressure");
       contact_time       = prm.get_double("Contact time");
+      coupling           = prm.get("Coupling");
       prm.leave_subsection();
       if (reference_length <= 0.)
         input_error("Physics/Reference length", "must be positive.");
@@ -1001,6 +1009,12 @@ namespace impinge
                         "u = 0), prescribed (<Mesh displacement>), harmonic "
                         "(extension of the boundary and solid displacement, "
                         "stiffened in small cells).");
+      prm.declare_entry("Minimum mesh Jacobian",
+                        "0.1",
+                        Patterns::Double(0., 1.),
+                        "Smallest det F of the mesh motion accepted in the "
+                        "fluid [-]; a step that goes below is retried with "
+                        "half the time step (a cell about to invert).");
       prm.enter_subsection("Mesh displacement");
       VectorFunction::declare_parameters(prm, "0; 0");
       prm.leave_subsection();
@@ -1035,6 +1049,7 @@ namespace impinge
       grad_div                   = prm.get_double("Grad-div");
       backflow                   = prm.get_double("Backflow");
       mesh_motion                = prm.get("Mesh motion");
+      minimum_mesh_jacobian      = prm.get_double("Minimum mesh Jacobian");
       prm.enter_subsection("Mesh displacement");
       mesh_displacement.parse_parameters(prm);
       prm.leave_subsection();

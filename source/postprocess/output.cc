@@ -79,6 +79,7 @@ namespace impinge
               q.mean_cauchy_stress += sigma * w;
               q.max_von_mises    = std::max(q.max_von_mises, von_mises(sigma));
               q.max_displacement = std::max(q.max_displacement, u[k].norm());
+              q.max_sigma_zz     = std::max(q.max_sigma_zz, -sigma[1][1]);
             }
         }
     q.kinetic_energy = Utilities::MPI::sum(q.kinetic_energy, mpi_communicator);
@@ -91,9 +92,40 @@ namespace impinge
     q.max_von_mises = Utilities::MPI::max(q.max_von_mises, mpi_communicator);
     q.max_displacement =
       Utilities::MPI::max(q.max_displacement, mpi_communicator);
+    q.max_sigma_zz = Utilities::MPI::max(q.max_sigma_zz, mpi_communicator);
     if (has_fluid)
       add_fluid_quantities(q);
     return q;
+  }
+
+  double
+  Simulator::min_mesh_jacobian() const
+  {
+    const auto                       cs = prm.geometry.coordinate_system;
+    const QGauss<dim>                quadrature(fe.degree + 1);
+    FEValues<dim>                    fev(mapping,
+                      fe,
+                      quadrature,
+                      update_values | update_gradients |
+                        update_quadrature_points);
+    const FEValuesExtractors::Vector displacement(Layout::displacement);
+    std::vector<Tensor<1, dim>>      u(quadrature.size());
+    std::vector<Tensor<2, dim>>      grad_u(quadrature.size());
+    double                           j_min = 1e300;
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->is_locally_owned() && !Geometry::is_solid(cell))
+        {
+          fev.reinit(cell);
+          fev[displacement].get_function_values(current, u);
+          fev[displacement].get_function_gradients(current, grad_u);
+          for (unsigned int k = 0; k < quadrature.size(); ++k)
+            j_min = std::min(
+              j_min,
+              FluidKernels::jacobian(SolidKernels::deformation_gradient(
+                SolidKernels::lifted_gradient(
+                  grad_u[k], u[k][0], fev.quadrature_point(k)[0], cs))));
+        }
+    return Utilities::MPI::min(j_min, mpi_communicator);
   }
 
   void
@@ -125,6 +157,7 @@ namespace impinge
     double min_phi = 1e300, max_phi = -1e300, y_moment = 0., vy_moment = 0.;
     double measure = 0., max_vr = -1e300, max_speed = 0.;
     double wall_p = -1e300, force = 0., wetted = 0.;
+    double min_j = 1e300, interface_u = 0.;
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->is_locally_owned() && !Geometry::is_solid(cell))
         {
@@ -142,8 +175,10 @@ namespace impinge
                 SolidKernels::lifted_gradient(grad_u[k], u[k][0], X[0], cs));
               const Tensor<2, 3> Finv =
                 FluidKernels::inverse_deformation_gradient(F);
-              const double w = fev.JxW(k) * FluidKernels::jacobian(F) *
-                               (axi ? 2. * numbers::PI * X[0] : 1.);
+              const double J = FluidKernels::jacobian(F);
+              const double w =
+                fev.JxW(k) * J * (axi ? 2. * numbers::PI * X[0] : 1.);
+              min_j            = std::min(min_j, J);
               const double rho = fp.density(phi[k]);
               volume += phi[k] * w;
               ke += 0.5 * rho * (v[k] * v[k]) * w;
@@ -158,14 +193,21 @@ namespace impinge
               max_vr    = std::max(max_vr, v[k][0]);
               max_speed = std::max(max_speed, v[k].norm());
             }
+          // The wall: the substrate surface, a boundary of the fluid when
+          // the substrate is rigid, else the faces shared with solid cells.
           for (const auto f : cell->face_indices())
-            if (cell->face(f)->at_boundary() &&
-                cell->face(f)->boundary_id() == prm.output.wall_id)
+            if (cell->face(f)->at_boundary() ?
+                  cell->face(f)->boundary_id() == prm.output.wall_id :
+                  Geometry::is_solid(cell->neighbor(f)))
               {
                 ffev.reinit(cell, f);
                 const unsigned int          nf = face_quadrature.size();
                 std::vector<double>         pf(nf), phif(nf);
                 std::vector<Tensor<2, dim>> gvf(nf);
+                std::vector<Tensor<1, dim>> uf(nf);
+                ffev[displacement].get_function_values(current, uf);
+                for (const auto &uk : uf)
+                  interface_u = std::max(interface_u, uk.norm());
                 ffev[pressure].get_function_values(current, pf);
                 ffev[phase].get_function_values(current, phif);
                 ffev[velocity].get_function_gradients(current, gvf);
@@ -202,7 +244,9 @@ namespace impinge
     q.max_wall_pressure    = Utilities::MPI::max(wall_p, c);
     if (q.max_wall_pressure < -1e299)
       q.max_wall_pressure = 0.;
-    q.wetted_radius = Utilities::MPI::max(wetted, c);
+    q.wetted_radius              = Utilities::MPI::max(wetted, c);
+    q.min_mesh_jacobian          = Utilities::MPI::min(min_j, c);
+    q.max_interface_displacement = Utilities::MPI::max(interface_u, c);
     if (q.liquid_volume > 0.)
       {
         q.centroid_y       = ym / q.liquid_volume;
@@ -240,7 +284,8 @@ namespace impinge
              "elastic_energy,external_work,absorbed_energy,liquid_volume,"
              "max_wall_pressure,wall_force,wetted_radius,max_radial_velocity,"
              "fluid_kinetic_energy,max_pressure,min_phi,max_phi,centroid_y,"
-             "phase_velocity_y,circularity\n";
+             "phase_velocity_y,circularity,max_interface_pressure,"
+             "max_sigma_zz,max_interface_displacement,min_mesh_jacobian\n";
       }
     MPI_Barrier(mpi_communicator);
 
@@ -289,7 +334,10 @@ namespace impinge
                  << sci(q.max_pressure, 8) << ',' << sci(q.min_phi, 4) << ','
                  << sci(q.max_phi, 4) << ',' << sci(q.centroid_y, 8) << ','
                  << sci(q.phase_velocity_y, 8) << ',' << sci(q.circularity, 6)
-                 << '\n';
+                 << ',' << sci(q.max_wall_pressure, 8) << ','
+                 << sci(q.max_sigma_zz, 8) << ','
+                 << sci(q.max_interface_displacement, 8) << ','
+                 << sci(q.min_mesh_jacobian, 8) << '\n';
     time_series->flush();
   }
 
@@ -467,9 +515,15 @@ namespace impinge
           << " linear iterations, peak memory " << std::fixed
           << std::setprecision(1) << mem << " MB per rank" << std::defaultfloat
           << std::setprecision(6);
-    if (has_solid)
+    if (has_solid && !has_fluid)
       pcout << "\n  solid energy " << E1 << " J, relative energy balance error "
             << energy_error << ", max von Mises " << s.max_von_mises << " Pa";
+    else if (has_solid)
+      pcout << "\n  solid: max von Mises " << s.max_von_mises
+            << " Pa, max compressive sigma_zz " << s.max_sigma_zz
+            << " Pa, max interface displacement "
+            << s.max_interface_displacement << " m, min mesh Jacobian "
+            << s.min_mesh_jacobian;
     if (has_fluid)
       pcout << "\n  liquid volume drift " << s.max_volume_drift << ", phi in ["
             << s.min_phi << ", " << s.max_phi << "], max wall pressure "
@@ -517,7 +571,8 @@ namespace impinge
             << "absorbed energy [J]: " << sci(s.absorbed_energy) << '\n'
             << "energy change by mesh adaptation [J]: "
             << sci(s.adaptation_energy, 2) << '\n';
-        if (!quasi_static)
+        // With fluid cells the work through the interface is not booked.
+        if (!quasi_static && !has_fluid)
           out << "energy balance holds to 1e-6 (relative): "
               << (energy_error < 1e-6 ? "yes" : "NO") << '\n';
         if (!prm.boundary_conditions.absorbing.empty() && !quasi_static)
@@ -558,6 +613,14 @@ namespace impinge
             << "final pressure range [Pa]: " << sci(s.last.min_pressure, 4)
             << ' ' << sci(s.last.max_pressure, 4) << '\n';
       }
+    if (has_fluid && has_solid)
+      out << "coupling: " << prm.physics.coupling << '\n'
+          << "max compressive sigma_zz over the run [Pa]: "
+          << sci(s.max_sigma_zz, 3) << '\n'
+          << "max interface displacement over the run [m]: "
+          << sci(s.max_interface_displacement, 3) << '\n'
+          << "min mesh Jacobian over the run: " << sci(s.min_mesh_jacobian, 4)
+          << '\n';
 
     // Newton's order of convergence over the first step: the best observed
     // log-ratio of successive residual reductions above round-off (linear

@@ -54,8 +54,8 @@ namespace impinge
       double       p_open;   ///< [Pa]
       double       phi_inflow;
       bool         mesh_rows;  ///< assemble the harmonic mesh equation
-      double       mesh_scale; ///< rho_l / dt h_c^2 [kg/(m s)]
-      double       coarse_h;   ///< [m]
+      double       mesh_scale; ///< rho_l h_f^2 / dt [kg/(m s)]
+      double       finest_h;   ///< h_f: finest cell edge [m]
       unsigned int velocity_degree;
 
       template <typename Number>
@@ -224,11 +224,15 @@ namespace impinge
       using namespace SolidKernels;
       using namespace FluidKernels;
       using std::sqrt;
-      const auto   cs     = ctx.coordinates;
-      const bool   axi    = cs == CoordinateSystem::axisymmetric;
-      const double dt     = ctx.dt;
-      const double h      = cell_h / fc.velocity_degree;
-      const double mesh_k = fc.mesh_scale * fc.coarse_h / cell_h;
+      const auto   cs  = ctx.coordinates;
+      const bool   axi = cs == CoordinateSystem::axisymmetric;
+      const double dt  = ctx.dt;
+      const double h   = cell_h / fc.velocity_degree;
+      // Stiffened as 1/h_K, scaled so that the finest cells match the
+      // inertia rows rho h_f^2/dt of the solid and the fluid they meet:
+      // stiffer rows would turn round-off of the interface displacement
+      // into residuals that no relative tolerance can reach.
+      const double mesh_k = fc.mesh_scale * fc.finest_h / cell_h;
       for (auto &r : R)
         r = 0.;
 
@@ -696,8 +700,8 @@ namespace impinge
       c.p_open          = prm.boundary_conditions.open_pressure;
       c.phi_inflow      = f.inflow_phase_field;
       c.mesh_rows       = f.mesh_motion == "harmonic";
-      c.coarse_h        = coarse_h;
-      c.mesh_scale      = f.liquid_density / dt * coarse_h * coarse_h;
+      c.finest_h        = coarse_h / std::pow(2., prm.refinement.max_level);
+      c.mesh_scale      = f.liquid_density / dt * c.finest_h * c.finest_h;
       c.velocity_degree = prm.finite_elements.velocity_degree;
       return c;
     }
@@ -876,6 +880,14 @@ namespace impinge
                     ffev, component, xs, x_old, face_traction, flag, ctx, Rs);
                 }
             }
+          // The displacement rows of the fluid-solid interface are the
+          // solid's kinematic equation: the mesh equation stays out.
+          if (!solid && has_solid)
+            for (unsigned int i = 0; i < n; ++i)
+              if (component[i] >= Layout::displacement &&
+                  component[i] < Layout::pressure &&
+                  solid_dof[locally_relevant.index_within_set(local_dofs[i])])
+                Rs[i] = 0.;
         };
 
         // With AD numbers of type AD the derivatives of the residual are

@@ -32,7 +32,8 @@ namespace impinge
     const std::vector<std::vector<bool>> &constant_modes,
     const TrilinosWrappers::SparseMatrix *pressure_mass,
     const TrilinosWrappers::SparseMatrix *pressure_laplace,
-    const double                          dt)
+    const double                          dt,
+    const IndexSet                       *mesh_rows)
     : J(J)
     , quasi_static(quasi_static)
     , parameters(parameters)
@@ -73,6 +74,16 @@ namespace impinge
       {
         auxiliary.copy_from(Auu);
         auxiliary.add(theta_dt, Avu);
+        // Rows of the fluid's mesh equation: no kinematic coupling to v
+        // (A_uv = 0 there), so their Schur complement is A_uu itself.
+        if (mesh_rows != nullptr)
+          for (const auto i : *mesh_rows)
+            {
+              auto a = Auu.begin(i);
+              for (auto it = auxiliary.begin(i); it != auxiliary.end(i);
+                   ++it, ++a)
+                it->value() = a->value();
+            }
         // Convection makes the fluid's velocity block nonsymmetric.
         use_ilu_v = fluid && parameters.fluid_velocity_preconditioner == "ilu";
         if (use_ilu_v)
@@ -391,6 +402,21 @@ namespace impinge
                                        prm.time_stepping.theta;
     if (!preconditioner_is_current)
       {
+        // Locally owned displacement rows (block numbering) of DoFs that
+        // touch no solid cell: the fluid's mesh equation.
+        mesh_rows.clear();
+        if (has_fluid && has_solid)
+          {
+            const IndexSet &owned_u =
+              owned_partitioning[Layout::displacement_block];
+            const types::global_dof_index offset =
+              owned_partitioning[Layout::velocity_block].size();
+            mesh_rows.set_size(owned_u.size());
+            for (const auto i : owned_u)
+              if (!solid_dof[locally_relevant.index_within_set(i + offset)])
+                mesh_rows.add_index(i);
+            mesh_rows.compress();
+          }
         TimerOutput::Scope t2(timer, "preconditioner setup");
         if (!rigid_body_modes)
           setup_null_space();
@@ -404,7 +430,8 @@ namespace impinge
           constant_modes,
           has_fluid ? &pressure_mass : nullptr,
           has_fluid ? &pressure_laplace : nullptr,
-          dt);
+          dt,
+          has_fluid && has_solid ? &mesh_rows : nullptr);
         preconditioner_is_current = true;
       }
 

@@ -127,6 +127,20 @@ namespace impinge
         offset += n;
       }
 
+    // DoFs of solid cells: on the fluid-solid interface their displacement
+    // rows belong to the solid's kinematic equation.
+    solid_dof.assign(locally_relevant.n_elements(), 0);
+    {
+      std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (!cell->is_artificial() && Geometry::is_solid(cell))
+          {
+            cell->get_dof_indices(local_dofs);
+            for (const auto i : local_dofs)
+              solid_dof[locally_relevant.index_within_set(i)] = 1;
+          }
+    }
+
     make_constraints(current_time, current_time);
 
     // Constrained rows keep their entries: the quasi-static preconditioner
@@ -289,9 +303,10 @@ namespace impinge
             }
         }
 
-    const auto          &fp              = prm.fluid;
-    const bool           mesh_fixed      = fp.mesh_motion == "none";
-    const bool           mesh_prescribed = fp.mesh_motion == "prescribed";
+    const auto &fp              = prm.fluid;
+    const bool  mesh_fixed      = fp.mesh_motion == "none";
+    const bool  mesh_prescribed = fp.mesh_motion == "prescribed";
+    const bool  rigid_solid     = prm.physics.coupling == "rigid" || hold_solid;
     ParsedVectorFunction mesh_new(fp.mesh_displacement),
       mesh_old(fp.mesh_displacement);
     ParsedVectorFunction velocity_new(prm.initial_conditions.velocity),
@@ -321,6 +336,8 @@ namespace impinge
               double value    = std::numeric_limits<double>::quiet_NaN();
               double previous = 0.;
               if (c >= Layout::pressure && !on_fluid[k])
+                value = 0.;
+              else if (c < Layout::pressure && on_solid[k] && rigid_solid)
                 value = 0.;
               else if (c == Layout::pressure && fp.prescribed_velocity &&
                        fluid_only)
@@ -439,10 +456,14 @@ namespace impinge
     // The step is linear to round-off (the nonlinear terms are 1e-8 of the
     // inertia), so one Newton update solves it; a residual test would chase
     // the round-off of the inertia rows when v_0 is already solenoidal.
+    // The solid is held at rest meanwhile: it starts at rest, and its
+    // inertia rows at this time step would only spoil the conditioning.
     const double dt = 1e-8 * prm.time_stepping.time_step;
     single_update   = true;
+    hold_solid      = true;
     const bool done = do_time_step(dt);
     single_update   = false;
+    hold_solid      = false;
     AssertThrow(done,
                 ExcMessage("The projection of the initial velocity onto "
                            "divergence-free fields did not converge."));
@@ -547,6 +568,18 @@ namespace impinge
       {
         current = old;
         return false;
+      }
+    if (has_fluid && prm.fluid.mesh_motion != "none")
+      {
+        const double j_min = min_mesh_jacobian();
+        if (j_min < prm.fluid.minimum_mesh_jacobian)
+          {
+            pcout << "  the mesh motion gives det F = " << j_min
+                  << " in the fluid, below <Fluid/Minimum mesh Jacobian> = "
+                  << prm.fluid.minimum_mesh_jacobian << std::endl;
+            current = old;
+            return false;
+          }
       }
 
     // Energy bookkeeping: boundary and body-force work at the midpoint.
@@ -674,6 +707,13 @@ namespace impinge
             std::max(stats.max_von_mises, stats.last.max_von_mises);
           stats.max_displacement =
             std::max(stats.max_displacement, stats.last.max_displacement);
+          stats.max_sigma_zz =
+            std::max(stats.max_sigma_zz, stats.last.max_sigma_zz);
+          stats.max_interface_displacement =
+            std::max(stats.max_interface_displacement,
+                     stats.last.max_interface_displacement);
+          stats.min_mesh_jacobian =
+            std::min(stats.min_mesh_jacobian, stats.last.min_mesh_jacobian);
           if (has_fluid)
             {
               const StepQuantities &l = stats.last;

@@ -89,6 +89,10 @@ namespace impinge
       /** Time [s] at which t* = 0; negative: the drop's contact time
        * gap / V0 (0 without a drop). */
       double contact_time = -1.;
+      /** With fluid and solid cells: "two-way" solves fluid, mesh and solid
+       * in one Newton system; "rigid" holds the solid at rest (v = u = 0 on
+       * every solid DoF), so that the substrate surface is a no-slip wall. */
+      std::string coupling = "two-way";
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
@@ -125,12 +129,15 @@ namespace impinge
       /** Velocity scale gamma of the interface regularisation [m/s]; 0:
        * the factor below times the largest fluid speed of the last step
        * (at least the reference velocity). */
-      double         mobility        = 0.;
-      double         mobility_factor = 1.; ///< [-]
-      bool           supg            = true;
-      double         grad_div        = 0.; ///< gamma_gd / (mu + rho |v| h) [-]
-      double         backflow        = 1.; ///< beta of the backflow term [-]
-      std::string    mesh_motion     = "none"; ///< none|prescribed|harmonic
+      double      mobility        = 0.;
+      double      mobility_factor = 1.; ///< [-]
+      bool        supg            = true;
+      double      grad_div        = 0.;     ///< gamma_gd / (mu + rho |v| h) [-]
+      double      backflow        = 1.;     ///< beta of the backflow term [-]
+      std::string mesh_motion     = "none"; ///< none|prescribed|harmonic
+      /** A step whose mesh motion gives det F below this anywhere in the
+       * fluid is rejected and retried with half the time step [-]. */
+      double         minimum_mesh_jacobian = 0.1;
       VectorFunction mesh_displacement; ///< [m], mesh motion = prescribed
       /** The fluid velocity is the <Initial conditions/Velocity> function at
        * every time: only the phase field is solved (advection tests). */

@@ -13,11 +13,14 @@ namespace impinge
    * axisymmetric; per unit depth in planar). */
   struct StepQuantities
   {
-    double kinetic_energy   = 0.;            ///< [J]
-    double elastic_energy   = 0.;            ///< [J]
-    double max_von_mises    = 0.;            ///< [Pa], at quadrature points
-    double max_displacement = 0.;            ///< [m], |u| at quadrature points
-    double solid_volume     = 0.;            ///< [m^3]
+    double kinetic_energy   = 0.; ///< [J]
+    double elastic_energy   = 0.; ///< [J]
+    double max_von_mises    = 0.; ///< [Pa], at quadrature points
+    double max_displacement = 0.; ///< [m], |u| at quadrature points
+    /** Largest compressive normal stress -sigma_yy (sigma_zz in
+     * axisymmetric) in the solid, as a positive number [Pa]. */
+    double               max_sigma_zz = 0.;
+    double               solid_volume = 0.;  ///< [m^3]
     dealii::Tensor<2, 3> mean_cauchy_stress; ///< volume average [Pa]
 
     // Fluid (zero without fluid cells). Volumes and energies are per unit
@@ -37,6 +40,10 @@ namespace impinge
     /** int |grad phi| dx: the interface length (planar) or area. */
     double interface_measure = 0.;
     double circularity = 0.; ///< perimeter of the equal-area circle / length
+    /** Largest |u| on the fluid-solid interface [m]. */
+    double max_interface_displacement = 0.;
+    /** Smallest det F of the mesh motion at the fluid's quadrature points. */
+    double min_mesh_jacobian = 1.;
   };
 
   /** What a run accumulates over its steps. */
@@ -55,6 +62,9 @@ namespace impinge
     double       time_of_peak_absorbed_power = 0.; ///< [s]
     double       max_von_mises               = 0.; ///< over the run [Pa]
     double       max_displacement            = 0.; ///< over the run [m]
+    double       max_sigma_zz                = 0.; ///< over the run [Pa]
+    double       max_interface_displacement  = 0.; ///< over the run [m]
+    double       min_mesh_jacobian           = 1.; ///< over the run
     unsigned int steps                       = 0;
     unsigned int newton_iterations           = 0;
     unsigned int linear_iterations           = 0;

@@ -56,6 +56,8 @@ namespace impinge
      * @param rigid_body_modes  three near-null-space vectors (translations
      *        and the in-plane rotation) on the locally owned rows of the
      *        displacement block.
+     * @param mesh_rows  locally owned rows of the displacement block that
+     *        hold the fluid's mesh equation (with fluid and solid cells).
      * @param velocity_components  for each locally owned row of the velocity
      *        (and displacement) block, the vector component it belongs to.
      */
@@ -68,7 +70,8 @@ namespace impinge
       const std::vector<std::vector<bool>>         &constant_modes,
       const dealii::TrilinosWrappers::SparseMatrix *pressure_mass    = nullptr,
       const dealii::TrilinosWrappers::SparseMatrix *pressure_laplace = nullptr,
-      double                                        dt               = 1.);
+      double                                        dt               = 1.,
+      const dealii::IndexSet                       *mesh_rows        = nullptr);
 
     void
     vmult(BlockVector &dst, const BlockVector &src) const;

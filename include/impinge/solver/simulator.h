@@ -110,6 +110,10 @@ namespace impinge
     /** The fluid entries of @p q (liquid volume, wall load, ...). */
     void
     add_fluid_quantities(StepQuantities &q) const;
+    /** Smallest det F of the mesh motion at the fluid's quadrature points
+     * of the current state, over all ranks. */
+    double
+    min_mesh_jacobian() const;
 
     // --- setup (simulator.cc)
     void
@@ -238,11 +242,20 @@ namespace impinge
     dealii::AffineConstraints<double>      pressure_constraints;
 
     // Fluid data.
-    bool        has_fluid = false, has_solid = false; ///< on any rank
-    double      coarse_cell_edge    = 0.; ///< smallest coarse cell edge [m]
-    double      interface_thickness = 1.; ///< epsilon [m]
-    double      mobility            = 0.; ///< gamma [m/s]
-    std::size_t next_profile        = 0;  ///< index into Output/Profile times
+    bool has_fluid = false, has_solid = false; ///< on any rank
+    /** For each locally relevant DoF (index within locally_relevant):
+     * whether it belongs to a solid cell. */
+    std::vector<char> solid_dof;
+    /** Hold the solid at rest (v = u = 0) whatever the coupling: set while
+     * the initial velocity is projected. */
+    bool hold_solid = false;
+    /** Owned displacement rows (block numbering) of the fluid's mesh
+     * equation, for the preconditioner. */
+    dealii::IndexSet mesh_rows;
+    double           coarse_cell_edge = 0.; ///< smallest coarse cell edge [m]
+    double           interface_thickness = 1.; ///< epsilon [m]
+    double           mobility            = 0.; ///< gamma [m/s]
+    std::size_t      next_profile = 0; ///< index into Output/Profile times
 
     std::shared_ptr<dealii::Function<dim>> body_force;
     std::unique_ptr<dealii::Function<dim>> traction;
