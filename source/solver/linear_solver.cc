@@ -402,21 +402,6 @@ namespace impinge
                                        prm.time_stepping.theta;
     if (!preconditioner_is_current)
       {
-        // Locally owned displacement rows (block numbering) of DoFs that
-        // touch no solid cell: the fluid's mesh equation.
-        mesh_rows.clear();
-        if (has_fluid && has_solid)
-          {
-            const IndexSet &owned_u =
-              owned_partitioning[Layout::displacement_block];
-            const types::global_dof_index offset =
-              owned_partitioning[Layout::velocity_block].size();
-            mesh_rows.set_size(owned_u.size());
-            for (const auto i : owned_u)
-              if (!solid_dof[locally_relevant.index_within_set(i + offset)])
-                mesh_rows.add_index(i);
-            mesh_rows.compress();
-          }
         TimerOutput::Scope t2(timer, "preconditioner setup");
         if (!rigid_body_modes)
           setup_null_space();

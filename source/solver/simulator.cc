@@ -140,6 +140,21 @@ namespace impinge
               solid_dof[locally_relevant.index_within_set(i)] = 1;
           }
     }
+    // Owned displacement rows (block numbering) of DoFs that touch no solid
+    // cell: the fluid's mesh equation, for the preconditioner.
+    mesh_rows.clear();
+    if (has_fluid && has_solid)
+      {
+        const IndexSet &owned_u =
+          owned_partitioning[Layout::displacement_block];
+        const types::global_dof_index offset =
+          owned_partitioning[Layout::velocity_block].size();
+        mesh_rows.set_size(owned_u.size());
+        for (const auto i : owned_u)
+          if (!solid_dof[locally_relevant.index_within_set(i + offset)])
+            mesh_rows.add_index(i);
+        mesh_rows.compress();
+      }
 
     make_constraints(current_time, current_time);
 
@@ -281,13 +296,13 @@ namespace impinge
   void
   Simulator::make_region_constraints(const double t, const double t_old)
   {
-    // Which cells each locally relevant DoF touches. A DoF of a locally
-    // owned cell sees all its cells among the owned and ghost cells, so only
-    // those DoFs are constrained here.
-    const unsigned int n_local = locally_relevant.n_elements();
-    std::vector<char>  on_fluid(n_local, 0), on_solid(n_local, 0),
-      on_owned(n_local, 0);
-    const unsigned int                   n = fe.n_dofs_per_cell();
+    // Which cells each locally relevant DoF touches (solid ones: solid_dof).
+    // A DoF of a locally owned cell sees all its cells among the owned and
+    // ghost cells, so only those DoFs are constrained here.
+    const unsigned int n_local  = locally_relevant.n_elements();
+    const auto        &on_solid = solid_dof;
+    std::vector<char>  on_fluid(n_local, 0), on_owned(n_local, 0);
+    const unsigned int n = fe.n_dofs_per_cell();
     std::vector<types::global_dof_index> local_dofs(n);
     for (const auto &cell : dofs.active_cell_iterators())
       if (!cell->is_artificial())
@@ -297,7 +312,8 @@ namespace impinge
           for (const auto i : local_dofs)
             {
               const auto k = locally_relevant.index_within_set(i);
-              (solid ? on_solid : on_fluid)[k] = 1;
+              if (!solid)
+                on_fluid[k] = 1;
               if (cell->is_locally_owned())
                 on_owned[k] = 1;
             }

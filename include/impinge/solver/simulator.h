@@ -250,7 +250,7 @@ namespace impinge
      * the initial velocity is projected. */
     bool hold_solid = false;
     /** Owned displacement rows (block numbering) of the fluid's mesh
-     * equation, for the preconditioner. */
+     * equation, for the preconditioner; set with solid_dof. */
     dealii::IndexSet mesh_rows;
     double           coarse_cell_edge = 0.; ///< smallest coarse cell edge [m]
     double           interface_thickness = 1.; ///< epsilon [m]
