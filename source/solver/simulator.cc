@@ -444,13 +444,27 @@ namespace impinge
                           prm.initial_conditions.velocity);
     initial.set_time(0.);
     const InitialFluidFunction initial_fluid(prm, interface_thickness);
-    const std::map<types::material_id, const Function<dim> *> functions = {
-      {MaterialId::solid, &initial}, {MaterialId::fluid, &initial_fluid}};
+    // The fluid cells first, all components; then the solid cells, v and u
+    // only. An interface DoF so takes the solid's kinematic state (which the
+    // solid rows own) and the fluid's pressure and phase field: with one
+    // pass, whichever cell came last would set phi on the substrate surface,
+    // and the solid's phi = 0 there removes liquid from the wetted wall.
     owned_work = 0.;
-    VectorTools::interpolate_based_on_material_id(mapping,
-                                                  dofs,
-                                                  functions,
-                                                  owned_work);
+    VectorTools::interpolate_based_on_material_id(
+      mapping,
+      dofs,
+      std::map<types::material_id, const Function<dim> *>{
+        {MaterialId::fluid, &initial_fluid}},
+      owned_work);
+    const FEValuesExtractors::Vector velocity(Layout::velocity);
+    const FEValuesExtractors::Vector displacement(Layout::displacement);
+    VectorTools::interpolate_based_on_material_id(
+      mapping,
+      dofs,
+      std::map<types::material_id, const Function<dim> *>{
+        {MaterialId::solid, &initial}},
+      owned_work,
+      fe.component_mask(velocity) | fe.component_mask(displacement));
     constraints.distribute(owned_work);
     current = owned_work;
     old     = owned_work;
