@@ -918,9 +918,11 @@ namespace impinge
                       "'" + phase_field + "' (with the constants '" +
                         phase_field_constants + "') cannot be parsed.");
         }
-      if (drop_radius > 0. && drop_center[1] - drop_radius < 0.)
+      // A drop may touch the wall (a sessile drop has its centre on it),
+      // but its centre must be in the fluid.
+      if (drop_radius > 0. && drop_center[1] < 0.)
         input_error("Initial conditions/Drop center",
-                    "puts the drop below y = 0, through the wall.");
+                    "puts the drop's centre below y = 0, inside the wall.");
     }
 
 

@@ -285,7 +285,9 @@ namespace impinge
              "max_wall_pressure,wall_force,wetted_radius,max_radial_velocity,"
              "fluid_kinetic_energy,max_pressure,min_phi,max_phi,centroid_y,"
              "phase_velocity_y,circularity,max_interface_pressure,"
-             "max_sigma_zz,max_interface_displacement,min_mesh_jacobian\n";
+             "max_sigma_zz,max_interface_displacement,min_mesh_jacobian,"
+             "interface_force_x,interface_force_y,fluid_traction_x,"
+             "fluid_traction_y,support_force_y,interface_work\n";
       }
     MPI_Barrier(mpi_communicator);
 
@@ -316,28 +318,27 @@ namespace impinge
     if (!time_series)
       return;
     const auto &q = stats.last;
-    *time_series << step_number << ',' << sci(current_time, 10) << ','
-                 << sci(prm.t_star(current_time), 8) << ','
-                 << sci(current_dt, 6) << ',' << newton_iterations << ','
-                 << linear_iterations << ',' << dofs.n_dofs() << ','
-                 << triangulation.n_global_active_cells() << ','
-                 << sci(q.max_von_mises, 8) << ',' << sci(q.max_displacement, 8)
-                 << ',' << sci(q.kinetic_energy, 10) << ','
-                 << sci(q.elastic_energy, 10) << ','
-                 << sci(stats.external_work, 10) << ','
-                 << sci(stats.absorbed_energy, 10) << ','
-                 << sci(q.liquid_volume, 10) << ','
-                 << sci(q.max_wall_pressure, 8) << ',' << sci(q.wall_force, 8)
-                 << ',' << sci(q.wetted_radius, 6) << ','
-                 << sci(q.max_radial_velocity, 6) << ','
-                 << sci(q.fluid_kinetic_energy, 8) << ','
-                 << sci(q.max_pressure, 8) << ',' << sci(q.min_phi, 4) << ','
-                 << sci(q.max_phi, 4) << ',' << sci(q.centroid_y, 8) << ','
-                 << sci(q.phase_velocity_y, 8) << ',' << sci(q.circularity, 6)
-                 << ',' << sci(q.max_wall_pressure, 8) << ','
-                 << sci(q.max_sigma_zz, 8) << ','
-                 << sci(q.max_interface_displacement, 8) << ','
-                 << sci(q.min_mesh_jacobian, 8) << '\n';
+    *time_series
+      << step_number << ',' << sci(current_time, 10) << ','
+      << sci(prm.t_star(current_time), 8) << ',' << sci(current_dt, 6) << ','
+      << newton_iterations << ',' << linear_iterations << ',' << dofs.n_dofs()
+      << ',' << triangulation.n_global_active_cells() << ','
+      << sci(q.max_von_mises, 8) << ',' << sci(q.max_displacement, 8) << ','
+      << sci(q.kinetic_energy, 10) << ',' << sci(q.elastic_energy, 10) << ','
+      << sci(stats.external_work, 10) << ',' << sci(stats.absorbed_energy, 10)
+      << ',' << sci(q.liquid_volume, 10) << ',' << sci(q.max_wall_pressure, 8)
+      << ',' << sci(q.wall_force, 8) << ',' << sci(q.wetted_radius, 6) << ','
+      << sci(q.max_radial_velocity, 6) << ',' << sci(q.fluid_kinetic_energy, 8)
+      << ',' << sci(q.max_pressure, 8) << ',' << sci(q.min_phi, 4) << ','
+      << sci(q.max_phi, 4) << ',' << sci(q.centroid_y, 8) << ','
+      << sci(q.phase_velocity_y, 8) << ',' << sci(q.circularity, 6) << ','
+      << sci(q.max_wall_pressure, 8) << ',' << sci(q.max_sigma_zz, 8) << ','
+      << sci(q.max_interface_displacement, 8) << ','
+      << sci(q.min_mesh_jacobian, 8) << ',' << sci(q.loads.on_solid[0], 8)
+      << ',' << sci(q.loads.on_solid[1], 8) << ','
+      << sci(q.loads.from_fluid[0], 8) << ',' << sci(q.loads.from_fluid[1], 8)
+      << ',' << sci(q.loads.support[1], 8) << ','
+      << sci(stats.interface_work, 10) << '\n';
     time_series->flush();
   }
 
@@ -523,7 +524,9 @@ namespace impinge
             << " Pa, max compressive sigma_zz " << s.max_sigma_zz
             << " Pa, max interface displacement "
             << s.max_interface_displacement << " m, min mesh Jacobian "
-            << s.min_mesh_jacobian;
+            << s.min_mesh_jacobian << "\n  solid energy " << E1
+            << " J, interface work " << s.interface_work
+            << " J, relative energy balance error " << energy_error;
     if (has_fluid)
       pcout << "\n  liquid volume drift " << s.max_volume_drift << ", phi in ["
             << s.min_phi << ", " << s.max_phi << "], max wall pressure "
@@ -571,8 +574,15 @@ namespace impinge
             << "absorbed energy [J]: " << sci(s.absorbed_energy) << '\n'
             << "energy change by mesh adaptation [J]: "
             << sci(s.adaptation_energy, 2) << '\n';
-        // With fluid cells the work through the interface is not booked.
-        if (!quasi_static && !has_fluid)
+        if (has_fluid)
+          out << "work of the fluid on the solid [J]: " << sci(s.interface_work)
+              << '\n';
+        // The balance includes the interface work in coupled runs; there
+        // it is checked for the energy-conserving scheme only (the theta
+        // scheme with theta > 1/2 dissipates, which the solid-only
+        // tests show).
+        if (!quasi_static && (!has_fluid || prm.time_stepping.scheme ==
+                                              TimeScheme::energy_conserving))
           out << "energy balance holds to 1e-6 (relative): "
               << (energy_error < 1e-6 ? "yes" : "NO") << '\n';
         if (!prm.boundary_conditions.absorbing.empty() && !quasi_static)
@@ -620,7 +630,13 @@ namespace impinge
           << "max interface displacement over the run [m]: "
           << sci(s.max_interface_displacement, 3) << '\n'
           << "min mesh Jacobian over the run: " << sci(s.min_mesh_jacobian, 4)
-          << '\n';
+          << '\n'
+          << "final load on the solid through the interface [N]: "
+          << sci(s.last.loads.on_solid[0], 4) << ' '
+          << sci(s.last.loads.on_solid[1], 4) << '\n'
+          << "final fluid traction integrated over the interface [N]: "
+          << sci(s.last.loads.from_fluid[0], 4) << ' '
+          << sci(s.last.loads.from_fluid[1], 4) << '\n';
 
     // Newton's order of convergence over the first step: the best observed
     // log-ratio of successive residual reductions above round-off (linear

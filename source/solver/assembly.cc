@@ -810,6 +810,20 @@ namespace impinge
     for (unsigned int i = 0; i < n; ++i)
       component[i] = fe.system_to_component_index(i).first;
 
+    // The displacement shape function at the support point of each
+    // velocity shape function (same component, same base index): the
+    // interface work pairs the velocity rows with the displacement increment.
+    std::vector<unsigned int> u_of(n, numbers::invalid_unsigned_int);
+    for (unsigned int i = 0; i < n; ++i)
+      if (component[i] < Layout::displacement)
+        for (unsigned int j = 0; j < n; ++j)
+          if (component[j] == component[i] + Layout::displacement &&
+              fe.system_to_component_index(j).second ==
+                fe.system_to_component_index(i).second)
+            u_of[i] = j;
+    const bool     track_loads = !with_matrix && has_solid;
+    InterfaceLoads loads;
+
     // The pressure shape functions of a cell, for the Schur complement
     // matrices of the preconditioner.
     std::vector<unsigned int> p_local;
@@ -953,6 +967,25 @@ namespace impinge
             cell_residual(x, R);
             for (unsigned int i = 0; i < n; ++i)
               cell_rhs[i] = -R[i];
+            if (track_loads)
+              for (unsigned int i = 0; i < n; ++i)
+                if (component[i] < Layout::displacement)
+                  {
+                    const char kind =
+                      load_dof[locally_relevant.index_within_set(
+                        local_dofs[i])];
+                    const unsigned int d = component[i];
+                    if (kind == 1 && solid)
+                      {
+                        loads.on_solid[d] += R[i];
+                        loads.work_increment +=
+                          R[i] * (x[u_of[i]] - x_old[u_of[i]]);
+                      }
+                    else if (kind == 1)
+                      loads.from_fluid[d] -= R[i];
+                    else if (kind == 2 && solid)
+                      loads.support[d] += R[i];
+                  }
             newton_constraints.distribute_local_to_global(cell_rhs,
                                                           local_dofs,
                                                           system_rhs);
@@ -967,6 +1000,21 @@ namespace impinge
         pressure_laplace.compress(VectorOperation::add);
       }
     system_rhs.compress(VectorOperation::add);
+    if (track_loads)
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            loads.on_solid[d] =
+              Utilities::MPI::sum(loads.on_solid[d], mpi_communicator);
+            loads.from_fluid[d] =
+              Utilities::MPI::sum(loads.from_fluid[d], mpi_communicator);
+            loads.support[d] =
+              Utilities::MPI::sum(loads.support[d], mpi_communicator);
+          }
+        loads.work_increment =
+          Utilities::MPI::sum(loads.work_increment, mpi_communicator);
+        interface_loads = loads;
+      }
     return system_rhs.l2_norm();
   }
 

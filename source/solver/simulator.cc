@@ -140,6 +140,42 @@ namespace impinge
               solid_dof[locally_relevant.index_within_set(i)] = 1;
           }
     }
+    // Interface DoFs (touching a fluid and a solid cell) and support DoFs
+    // (on a Fixed face of a solid cell), whose residual rows give the
+    // consistent loads on the solid.
+    load_dof.assign(locally_relevant.n_elements(), 0);
+    {
+      std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
+      std::vector<types::global_dof_index> face_dofs(fe.n_dofs_per_face());
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (!cell->is_artificial())
+          {
+            const bool solid = Geometry::is_solid(cell);
+            if (!solid)
+              {
+                cell->get_dof_indices(local_dofs);
+                for (const auto i : local_dofs)
+                  {
+                    const auto k = locally_relevant.index_within_set(i);
+                    if (solid_dof[k])
+                      load_dof[k] = 1;
+                  }
+              }
+            else
+              for (const auto f : cell->face_indices())
+                if (cell->at_boundary(f) && prm.boundary_conditions.fixed.count(
+                                              cell->face(f)->boundary_id()))
+                  {
+                    cell->face(f)->get_dof_indices(face_dofs);
+                    for (const auto i : face_dofs)
+                      {
+                        const auto k = locally_relevant.index_within_set(i);
+                        if (load_dof[k] == 0)
+                          load_dof[k] = 2;
+                      }
+                  }
+          }
+    }
     // Owned displacement rows (block numbering) of DoFs that touch no solid
     // cell: the fluid's mesh equation, for the preconditioner.
     mesh_rows.clear();
@@ -616,6 +652,8 @@ namespace impinge
     double external_power = 0., absorbed_power = 0.;
     integrate_boundary_power(dt, external_power, absorbed_power);
     stats.external_work += external_power * dt;
+    if (has_solid && has_fluid)
+      stats.interface_work += interface_loads.work_increment;
     stats.absorbed_energy += absorbed_power * dt;
     if (absorbed_power > stats.peak_absorbed_power)
       {
@@ -724,15 +762,16 @@ namespace impinge
 
         {
           TimerOutput::Scope t(timer, "postprocess");
-          stats.last = compute_step_quantities();
+          stats.last       = compute_step_quantities();
+          stats.last.loads = interface_loads;
           const double energy =
             stats.last.kinetic_energy + stats.last.elastic_energy;
           stats.max_energy = std::max(stats.max_energy, energy);
           stats.max_energy_error =
             std::max(stats.max_energy_error,
                      std::abs(energy - stats.initial_energy -
-                              stats.external_work + stats.absorbed_energy -
-                              stats.adaptation_energy));
+                              stats.external_work - stats.interface_work +
+                              stats.absorbed_energy - stats.adaptation_energy));
           stats.max_von_mises =
             std::max(stats.max_von_mises, stats.last.max_von_mises);
           stats.max_displacement =

@@ -9,6 +9,22 @@
 
 namespace impinge
 {
+  /** Consistent loads on the solid (integrals carry 2 pi r in
+   * axisymmetric; per unit depth in planar). */
+  struct InterfaceLoads
+  {
+    /** Load of the fluid on the solid: the solid cells' residual summed
+     * over the interface velocity rows [N]. */
+    dealii::Tensor<1, dim> on_solid;
+    /** Minus the fluid cells' residual summed over the same rows: the
+     * fluid's traction integrated over the interface [N]. */
+    dealii::Tensor<1, dim> from_fluid;
+    /** Force of the Fixed supports on the solid [N]. */
+    dealii::Tensor<1, dim> support;
+    /** sum_i on_solid_i (u_i - u_i,old) over the step [J]. */
+    double work_increment = 0.;
+  };
+
   /** Quantities of one state of the solid (integrals carry 2 pi r in
    * axisymmetric; per unit depth in planar). */
   struct StepQuantities
@@ -44,6 +60,8 @@ namespace impinge
     double max_interface_displacement = 0.;
     /** Smallest det F of the mesh motion at the fluid's quadrature points. */
     double min_mesh_jacobian = 1.;
+    /** The consistent interface and support loads of the step. */
+    InterfaceLoads loads;
   };
 
   /** What a run accumulates over its steps. */
@@ -55,6 +73,8 @@ namespace impinge
     double         max_energy_error = 0.; ///< max |E - E_0 - W_ext + W_abs| [J]
     double         external_work   = 0.; ///< tractions, gravity, body force [J]
     double         absorbed_energy = 0.; ///< through the dashpots [J]
+    /** Work of the fluid's load on the solid through the interface [J]. */
+    double interface_work = 0.;
     /** Change of kinetic + elastic energy by the interpolation of the
      * solution onto adapted meshes [J]; part of the balance. */
     double       adaptation_energy           = 0.;

@@ -252,10 +252,21 @@ namespace impinge
     /** Owned displacement rows (block numbering) of the fluid's mesh
      * equation, for the preconditioner; set with solid_dof. */
     dealii::IndexSet mesh_rows;
-    double           coarse_cell_edge = 0.; ///< smallest coarse cell edge [m]
-    double           interface_thickness = 1.; ///< epsilon [m]
-    double           mobility            = 0.; ///< gamma [m/s]
-    std::size_t      next_profile = 0; ///< index into Output/Profile times
+    /** For each locally relevant DoF: 1 if it touches a fluid and a solid
+     * cell (the fluid-solid interface), 2 if it lies on a <Boundary
+     * conditions/Fixed> boundary of a solid cell (a support). */
+    std::vector<char> load_dof;
+    /** The loads of the last residual evaluation: the solid cells' and the
+     * fluid cells' residuals summed over the interface velocity rows, the
+     * solid's residual summed over the support rows, and sum_i R_i du_i of
+     * the solid's interface rows (the work of the interface load over the
+     * step) [N, J]. Consistent (residual-based) forces: exact for the
+     * discrete balance, unlike a face integral of the traction. */
+    mutable InterfaceLoads interface_loads;
+    double      coarse_cell_edge    = 0.; ///< smallest coarse cell edge [m]
+    double      interface_thickness = 1.; ///< epsilon [m]
+    double      mobility            = 0.; ///< gamma [m/s]
+    std::size_t next_profile        = 0;  ///< index into Output/Profile times
 
     std::shared_ptr<dealii::Function<dim>> body_force;
     std::unique_ptr<dealii::Function<dim>> traction;

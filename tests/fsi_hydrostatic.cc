@@ -1,0 +1,125 @@
+// A liquid layer at rest on an elastic substrate under gravity, two-way
+// coupled (axisymmetric and planar): a cylinder (or strip) of water, 1 m
+// deep, open to zero pressure at the top, over 1 m of solid (E = 1e9 Pa,
+// nu = 0.3, rho_s = 2000 kg/m^3) on a fixed bottom, with rollers on the
+// axis and the outer side. The static solution is known in closed form:
+// hydrostatic pressure in the liquid, uniaxial strain in the solid with
+// sigma_zz = -(rho_l g H_l + rho_s g (H_s - z)) and the surface settling by
+// (rho_l g H_l H_s + rho_s g H_s^2 / 2) / (lambda + 2 mu).
+//
+// Checked: the consistent load on the solid (the solid cells' residual on
+// the interface rows) equals the liquid's weight; the fluid traction
+// integrated over the interface (the fluid cells' residual on the same
+// rows) equals the solid's reaction to solver tolerance, and the face
+// integral of the pressure agrees; the support carries liquid and solid
+// weight; the surface settlement matches the closed form; the liquid stays
+// at rest and its volume is conserved.
+
+#include <deal.II/base/numbers.h>
+
+#include <impinge/solver/simulator.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "tests.h"
+
+using namespace dealii;
+using namespace impinge;
+
+namespace
+{
+  std::string
+  input(const bool axisymmetric)
+  {
+    std::ostringstream s;
+    s << "subsection Geometry\n"
+      << "  set Coordinate system = "
+      << (axisymmetric ? "axisymmetric" : "planar") << "\n"
+      << "  set Width = 0.25\n  set Fluid height = 1\n"
+      << "  set Solid height = 1\n  set Solid region = true\n"
+      << "  set Coarse cell size = 0.25\nend\n"
+      << "subsection Solid\n  set Density = 2000\n"
+      << "  set Young's modulus = 1e9\n  set Poisson ratio = 0.3\nend\n"
+      << "subsection Physics\n  set Gravity = 0, -10\n"
+      << "  set Coupling = two-way\nend\n"
+      << "subsection Fluid\n"
+      << "  set Liquid density = 1000\n  set Liquid viscosity = 1\n"
+      << "  set Gas density = 1\n  set Gas viscosity = 0.01\n"
+      << "  set Surface tension = 0\n  set Mesh motion = harmonic\nend\n"
+      << "subsection Time stepping\n  set Scheme = theta\n  set Theta = 1\n"
+      << "  set Time step = 1\n  set CFL number = 0\n  set End time = 4\nend\n"
+      << "subsection Mesh refinement\n"
+      << "  set Initial global refinements = 1\n  set Maximum level = 1\nend\n"
+      << "subsection Linear solver\n  set Method = direct\nend\n"
+      << "subsection Boundary conditions\n"
+      << "  set Roller = 0, 3, 5\n  set Fixed = 2\n  set Open = 4\nend\n"
+      << "subsection Initial conditions\n  set Phase field = 1\n"
+      << "  set Project velocity = false\nend\n"
+      << "subsection Output\n  set Directory = output_fsi_hydrostatic\n"
+      << "  set Progress = false\nend\n";
+    return s.str();
+  }
+
+  const char *
+  check(const bool ok)
+  {
+    return ok ? "yes" : "NO";
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  auto                            &out = impinge_tests::output();
+  out << std::setprecision(3);
+  for (const bool axi : {true, false})
+    {
+      Parameters::All  parameters;
+      ParameterHandler prm;
+      parameters.read_from_string(input(axi), prm);
+      Simulator sim(parameters, MPI_COMM_WORLD);
+      sim.run();
+
+      const double g = 10., rho_l = 1000., rho_s = 2000., H = 1., W = 0.25;
+      const double E = 1e9, nu = 0.3;
+      const double M        = E * (1. - nu) / ((1. + nu) * (1. - 2. * nu));
+      const double area     = axi ? numbers::PI * W * W : W;
+      const double weight_l = rho_l * g * H * area;
+      const double weight_s = rho_s * g * H * area;
+      const double settlement =
+        (rho_l * g * H * H + 0.5 * rho_s * g * H * H) / M;
+
+      const auto &q     = sim.statistics().last;
+      const auto &loads = q.loads;
+      out << (axi ? "axisymmetric" : "planar") << ":\n"
+          << "  load on the solid / liquid weight: " << std::fixed
+          << std::setprecision(6) << -loads.on_solid[1] / weight_l
+          << std::defaultfloat << std::setprecision(3) << ", within 1e-6: "
+          << check(std::abs(loads.on_solid[1] + weight_l) < 1e-6 * weight_l)
+          << '\n'
+          << "  fluid traction equals the solid's reaction to 1e-9: "
+          << check(std::abs(loads.on_solid[1] - loads.from_fluid[1]) <
+                   1e-9 * weight_l)
+          << '\n'
+          << "  face integral of the pressure within 1e-5 of the weight: "
+          << check(std::abs(q.wall_force - weight_l) < 1e-5 * weight_l) << '\n'
+          << "  support force / total weight: " << std::fixed
+          << std::setprecision(6) << loads.support[1] / (weight_l + weight_s)
+          << std::defaultfloat << std::setprecision(3) << ", within 1e-6: "
+          << check(std::abs(loads.support[1] - weight_l - weight_s) <
+                   1e-6 * (weight_l + weight_s))
+          << '\n'
+          << "  surface settlement / closed form: " << std::fixed
+          << std::setprecision(4) << q.max_interface_displacement / settlement
+          << std::defaultfloat << std::setprecision(3) << ", within 1e-3: "
+          << check(std::abs(q.max_interface_displacement - settlement) <
+                   1e-3 * settlement)
+          << '\n'
+          << "  liquid at rest (max speed below 1e-9 m/s): "
+          << check(q.max_fluid_speed < 1e-9) << '\n'
+          << "  volume conserved to 1e-10: "
+          << check(sim.statistics().max_volume_drift < 1e-10) << '\n';
+    }
+}
