@@ -2,6 +2,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <impinge/core/parameters.h>
+#include <impinge/solver/one_way.h>
 #include <impinge/solver/simulator.h>
 
 #include <filesystem>
@@ -88,8 +89,13 @@ main(int argc, char *argv[])
       ParameterHandler         prm;
       impinge::Parameters::All parameters;
       parameters.read(input, prm);
-      impinge::Simulator simulator(parameters, MPI_COMM_WORLD);
-      simulator.run();
+      if (parameters.physics.coupling == "one-way")
+        impinge::run_one_way(parameters, MPI_COMM_WORLD);
+      else
+        {
+          impinge::Simulator simulator(parameters, MPI_COMM_WORLD);
+          simulator.run();
+        }
     }
   catch (impinge::ExcInvalidInput &e)
     {

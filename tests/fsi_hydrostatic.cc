@@ -13,10 +13,18 @@
 // rows) equals the solid's reaction to solver tolerance, and the face
 // integral of the pressure agrees; the support carries liquid and solid
 // weight; the surface settlement matches the closed form; the liquid stays
-// at rest and its volume is conserved.
+// at rest and its volume is conserved. The same case one-way coupled (the
+// fluid on a rigid wall writing its wall traction, then the solid alone
+// under it, read back from the file) gives the same support force and
+// settlement.
 
 #include <deal.II/base/numbers.h>
+#include <deal.II/base/quadrature_lib.h>
 
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q.h>
+
+#include <impinge/solver/one_way.h>
 #include <impinge/solver/simulator.h>
 
 #include <cmath>
@@ -30,7 +38,7 @@ using namespace impinge;
 namespace
 {
   std::string
-  input(const bool axisymmetric)
+  input(const bool axisymmetric, const std::string &coupling)
   {
     std::ostringstream s;
     s << "subsection Geometry\n"
@@ -42,7 +50,7 @@ namespace
       << "subsection Solid\n  set Density = 2000\n"
       << "  set Young's modulus = 1e9\n  set Poisson ratio = 0.3\nend\n"
       << "subsection Physics\n  set Gravity = 0, -10\n"
-      << "  set Coupling = two-way\nend\n"
+      << "  set Coupling = " << coupling << "\nend\n"
       << "subsection Fluid\n"
       << "  set Liquid density = 1000\n  set Liquid viscosity = 1\n"
       << "  set Gas density = 1\n  set Gas viscosity = 0.01\n"
@@ -59,6 +67,31 @@ namespace
       << "subsection Output\n  set Directory = output_fsi_hydrostatic\n"
       << "  set Progress = false\nend\n";
     return s.str();
+  }
+
+  /** Largest |u| on the substrate surface (boundary id 1 of a solid-only
+   * mesh). */
+  double
+  surface_displacement(const Simulator &sim)
+  {
+    const auto                 &dofs = sim.dof_handler();
+    const MappingQ<dim>         mapping(1);
+    const QGauss<dim - 1>       q(3);
+    FEFaceValues<dim>           ffev(mapping, dofs.get_fe(), q, update_values);
+    std::vector<Tensor<1, dim>> u(q.size());
+    double                      largest = 0.;
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const auto f : cell->face_indices())
+          if (cell->at_boundary(f) && cell->face(f)->boundary_id() == 1)
+            {
+              ffev.reinit(cell, f);
+              ffev[FEValuesExtractors::Vector(Layout::displacement)]
+                .get_function_values(sim.solution(), u);
+              for (const auto &uk : u)
+                largest = std::max(largest, uk.norm());
+            }
+    return Utilities::MPI::max(largest, MPI_COMM_WORLD);
   }
 
   const char *
@@ -78,7 +111,7 @@ main(int argc, char **argv)
     {
       Parameters::All  parameters;
       ParameterHandler prm;
-      parameters.read_from_string(input(axi), prm);
+      parameters.read_from_string(input(axi, "two-way"), prm);
       Simulator sim(parameters, MPI_COMM_WORLD);
       sim.run();
 
@@ -121,5 +154,32 @@ main(int argc, char **argv)
           << check(q.max_fluid_speed < 1e-9) << '\n'
           << "  volume conserved to 1e-10: "
           << check(sim.statistics().max_volume_drift < 1e-10) << '\n';
+
+      // One-way: the two phases of run_one_way, kept to look at the solid.
+      Parameters::All  one_way;
+      ParameterHandler prm_one_way;
+      one_way.read_from_string(input(axi, "one-way"), prm_one_way);
+      const Parameters::All fluid = one_way_fluid_parameters(one_way);
+      {
+        Simulator fluid_sim(fluid, MPI_COMM_WORLD);
+        fluid_sim.run();
+      }
+      MPI_Barrier(MPI_COMM_WORLD);
+      const Parameters::All solid =
+        one_way_solid_parameters(one_way,
+                                 fluid.output.directory + "/wall_traction.csv");
+      Simulator solid_sim(solid, MPI_COMM_WORLD);
+      solid_sim.run();
+      const double support = solid_sim.statistics().last.loads.support[1];
+      const double u_top   = surface_displacement(solid_sim);
+      out << "  one-way: support force / total weight: " << std::fixed
+          << std::setprecision(6) << support / (weight_l + weight_s)
+          << ", settlement / closed form: " << std::setprecision(4)
+          << u_top / settlement << std::defaultfloat << std::setprecision(3)
+          << ", both within 1e-3: "
+          << check(std::abs(support - weight_l - weight_s) <
+                     1e-3 * (weight_l + weight_s) &&
+                   std::abs(u_top - settlement) < 1e-3 * settlement)
+          << '\n';
     }
 }

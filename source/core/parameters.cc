@@ -284,11 +284,16 @@ namespace impinge
                         "drop).");
       prm.declare_entry("Coupling",
                         "two-way",
-                        Patterns::Selection("two-way|rigid"),
+                        Patterns::Selection("two-way|one-way|rigid"),
                         "With fluid and solid cells: two-way solves fluid, "
                         "mesh motion and solid in one Newton system; rigid "
                         "holds the solid at rest (v = u = 0 on its DoFs), a "
-                        "no-slip substrate.");
+                        "no-slip substrate; one-way runs the fluid on a "
+                        "rigid substrate (no solid cells, the surface a "
+                        "fixed wall) into <Output/Directory>/fluid, writing "
+                        "the wall traction history, then the solid alone "
+                        "driven by it on its surface into "
+                        "<Output/Directory>/solid (doc/coupling.md).");
       prm.leave_subsection();
     }
 
@@ -765,6 +770,17 @@ namespace impinge
                         "0",
                         Patterns::Double(),
                         "p_open on the open boundaries [Pa].");
+      prm.declare_entry("Traction file",
+                        "",
+                        Patterns::Anything(),
+                        "If set, the traction on the <Traction> boundaries "
+                        "comes from this wall traction history "
+                        "(wall_traction.csv of a rigid-substrate fluid run: "
+                        "time [s], x [m], traction_x, traction_y [Pa]), "
+                        "linear in x and t, zero outside the recorded x "
+                        "range, held after the last record; it replaces "
+                        "<Traction function>. A relative path is relative to "
+                        "the working directory.");
       prm.enter_subsection("Traction function");
       VectorFunction::declare_parameters(prm, "0; 0");
       prm.leave_subsection();
@@ -788,6 +804,10 @@ namespace impinge
       prescribed    = parse_ids(prm.get("Prescribed displacement"));
       open          = parse_ids(prm.get("Open"));
       open_pressure = prm.get_double("Open pressure");
+      traction_file = prm.get("Traction file");
+      if (!traction_file.empty() && !std::ifstream(traction_file))
+        input_error("Boundary conditions/Traction file",
+                    "names '" + traction_file + "', which cannot be read.");
       prm.enter_subsection("Traction function");
       traction_function.parse_parameters(prm);
       prm.leave_subsection();
@@ -1111,6 +1131,25 @@ namespace impinge
                         "0",
                         Patterns::Double(0.),
                         "y of the wall profile line [m]; 0: on the wall.");
+      prm.declare_entry("Wall traction",
+                        "false",
+                        Patterns::Bool(),
+                        "Write wall_traction.csv: the fluid's traction on "
+                        "the wall (<Wall boundary id>) at the face "
+                        "quadrature points, every step (time [s], x [m], "
+                        "traction_x, traction_y [Pa], the force per area "
+                        "the fluid exerts on the wall). The input of a "
+                        "one-way solid run (<Boundary conditions/Traction "
+                        "file>).");
+      prm.declare_entry("Force boundaries",
+                        "",
+                        Patterns::List(Patterns::Integer(0, 255)),
+                        "Boundary ids of bodies in the flow (a cylinder): "
+                        "the force of the fluid on them plus that on the "
+                        "fluid-solid interface is written to time_series.csv "
+                        "as fluid_force_x, fluid_force_y (drag and lift, per "
+                        "unit depth in planar) [N]. Consistent forces, from "
+                        "the fluid's residual rows.");
       prm.declare_entry("Wall boundary id",
                         "1",
                         Patterns::Integer(0, 255),
@@ -1127,12 +1166,14 @@ namespace impinge
       step_interval = prm.get_integer("Step interval");
       time_interval = prm.get_double("Time interval");
       summary_file  = prm.get("Summary file");
+      wall_traction = prm.get_bool("Wall traction");
       progress      = prm.get_bool("Progress");
       profile_times = Utilities::string_to_double(
         Utilities::split_string_list(prm.get("Profile times"), ','));
       profile_height = prm.get_double("Profile height");
       wall_id =
         static_cast<types::boundary_id>(prm.get_integer("Wall boundary id"));
+      force_ids = parse_ids(prm.get("Force boundaries"));
       prm.leave_subsection();
       if (directory.empty())
         input_error("Output/Directory", "must not be empty.");
@@ -1196,6 +1237,13 @@ namespace impinge
     void
     All::check_consistency() const
     {
+      if (physics.coupling == "one-way" &&
+          !(geometry.with_fluid && geometry.with_solid &&
+            geometry.mesh_file.empty()))
+        input_error("Physics/Coupling",
+                    "= one-way needs the generated layout with a fluid and a "
+                    "solid region (<Geometry/Fluid region> and <Geometry/"
+                    "Solid region> true, no <Geometry/Mesh file>).");
       if (fluid.prescribed_velocity && fluid.mesh_motion != "none")
         input_error("Fluid/Prescribed velocity",
                     "needs <Fluid/Mesh motion> = none.");

@@ -278,6 +278,12 @@ namespace impinge
         AssertThrow(*time_series,
                     ExcMessage("Cannot write to the output folder <" + dir +
                                "> (<Output/Directory>)."));
+        if (prm.output.wall_traction)
+          {
+            wall_traction_file =
+              std::make_unique<std::ofstream>(dir + "/wall_traction.csv");
+            *wall_traction_file << "time,x,traction_x,traction_y\n";
+          }
         *time_series
           << "step,time,t_star,dt,newton_iterations,linear_iterations,n_dofs,"
              "n_cells,max_von_mises,max_displacement,kinetic_energy,"
@@ -287,7 +293,8 @@ namespace impinge
              "phase_velocity_y,circularity,max_interface_pressure,"
              "max_sigma_zz,max_interface_displacement,min_mesh_jacobian,"
              "interface_force_x,interface_force_y,fluid_traction_x,"
-             "fluid_traction_y,support_force_y,interface_work\n";
+             "fluid_traction_y,support_force_y,interface_work,fluid_force_x,"
+             "fluid_force_y\n";
       }
     MPI_Barrier(mpi_communicator);
 
@@ -313,8 +320,63 @@ namespace impinge
   }
 
   void
+  Simulator::write_wall_traction()
+  {
+    // The force per area the fluid exerts on the wall, -sigma n with the
+    // fluid's outward normal n and sigma = -p I + 2 mu(phi) D(v), at the
+    // face quadrature points of the wall; rank 0 writes all ranks' points.
+    const auto                 &fp = prm.fluid;
+    const QGauss<dim - 1>       face_quadrature(fe.degree + 1);
+    FEFaceValues<dim>           ffev(mapping,
+                           fe,
+                           face_quadrature,
+                           update_values | update_gradients |
+                             update_quadrature_points | update_normal_vectors);
+    const unsigned int          nf = face_quadrature.size();
+    std::vector<double>         pf(nf), phif(nf);
+    std::vector<Tensor<2, dim>> gvf(nf);
+    std::vector<double>         local; // x, t_x, t_y per point
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->is_locally_owned() && !Geometry::is_solid(cell))
+        for (const auto f : cell->face_indices())
+          if (cell->face(f)->at_boundary() &&
+              cell->face(f)->boundary_id() == prm.output.wall_id)
+            {
+              ffev.reinit(cell, f);
+              ffev[FEValuesExtractors::Scalar(Layout::pressure)]
+                .get_function_values(current, pf);
+              ffev[FEValuesExtractors::Scalar(Layout::phase_field)]
+                .get_function_values(current, phif);
+              ffev[FEValuesExtractors::Vector(Layout::velocity)]
+                .get_function_gradients(current, gvf);
+              for (unsigned int k = 0; k < nf; ++k)
+                {
+                  const Tensor<1, dim> &n = ffev.normal_vector(k);
+                  const Tensor<2, dim>  sigma =
+                    -pf[k] * unit_symmetric_tensor<dim>() +
+                    fp.viscosity(phif[k]) * (gvf[k] + transpose(gvf[k]));
+                  const Tensor<1, dim> t = -(sigma * n);
+                  local.push_back(ffev.quadrature_point(k)[0]);
+                  local.push_back(t[0]);
+                  local.push_back(t[1]);
+                }
+            }
+    const auto all = Utilities::MPI::gather(mpi_communicator, local, 0);
+    if (!wall_traction_file)
+      return;
+    for (const auto &part : all)
+      for (std::size_t i = 0; i + 2 < part.size(); i += 3)
+        *wall_traction_file << sci(current_time, 12) << ',' << sci(part[i], 10)
+                            << ',' << sci(part[i + 1], 10) << ','
+                            << sci(part[i + 2], 10) << '\n';
+    wall_traction_file->flush();
+  }
+
+  void
   Simulator::write_time_series_row()
   {
+    if (prm.output.wall_traction && has_fluid)
+      write_wall_traction();
     if (!time_series)
       return;
     const auto &q = stats.last;
@@ -338,7 +400,9 @@ namespace impinge
       << ',' << sci(q.loads.on_solid[1], 8) << ','
       << sci(q.loads.from_fluid[0], 8) << ',' << sci(q.loads.from_fluid[1], 8)
       << ',' << sci(q.loads.support[1], 8) << ','
-      << sci(stats.interface_work, 10) << '\n';
+      << sci(stats.interface_work, 10) << ','
+      << sci(q.loads.on_boundaries[0] + q.loads.from_fluid[0], 10) << ','
+      << sci(q.loads.on_boundaries[1] + q.loads.from_fluid[1], 10) << '\n';
     time_series->flush();
   }
 

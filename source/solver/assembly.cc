@@ -821,7 +821,8 @@ namespace impinge
               fe.system_to_component_index(j).second ==
                 fe.system_to_component_index(i).second)
             u_of[i] = j;
-    const bool     track_loads = !with_matrix && has_solid;
+    const bool track_loads =
+      !with_matrix && (has_solid || !prm.output.force_ids.empty());
     InterfaceLoads loads;
 
     // The pressure shape functions of a cell, for the Schur complement
@@ -975,16 +976,18 @@ namespace impinge
                       load_dof[locally_relevant.index_within_set(
                         local_dofs[i])];
                     const unsigned int d = component[i];
-                    if (kind == 1 && solid)
+                    if ((kind & LoadDof::interface) && solid)
                       {
                         loads.on_solid[d] += R[i];
                         loads.work_increment +=
                           R[i] * (x[u_of[i]] - x_old[u_of[i]]);
                       }
-                    else if (kind == 1)
+                    else if (kind & LoadDof::interface)
                       loads.from_fluid[d] -= R[i];
-                    else if (kind == 2 && solid)
+                    if ((kind & LoadDof::support) && solid)
                       loads.support[d] += R[i];
+                    if ((kind & LoadDof::force_boundary) && !solid)
+                      loads.on_boundaries[d] -= R[i];
                   }
             newton_constraints.distribute_local_to_global(cell_rhs,
                                                           local_dofs,
@@ -1010,6 +1013,8 @@ namespace impinge
               Utilities::MPI::sum(loads.from_fluid[d], mpi_communicator);
             loads.support[d] =
               Utilities::MPI::sum(loads.support[d], mpi_communicator);
+            loads.on_boundaries[d] =
+              Utilities::MPI::sum(loads.on_boundaries[d], mpi_communicator);
           }
         loads.work_increment =
           Utilities::MPI::sum(loads.work_increment, mpi_communicator);

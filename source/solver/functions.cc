@@ -5,7 +5,10 @@
 #include <impinge/physics/fluid_kernels.h>
 #include <impinge/solver/functions.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 namespace impinge
 {
@@ -185,5 +188,87 @@ namespace impinge
   {
     for (unsigned int c = 0; c < Layout::n_components; ++c)
       values[c] = value(p, c);
+  }
+
+  // --------------------------------------------------- TabulatedTraction
+  TabulatedTraction::TabulatedTraction(const std::string &file,
+                                       const std::string &entry)
+    : dealii::Function<dim>(dim)
+  {
+    std::ifstream in(file);
+    if (!in)
+      throw ExcInvalidInput("The entry <" + entry + "> names '" + file +
+                            "', which cannot be read.");
+    std::string  line;
+    unsigned int line_number = 0;
+    while (std::getline(in, line))
+      {
+        ++line_number;
+        if (line.empty() || line[0] == '#' || line[0] == 't')
+          continue; // header "time,x,..." or comment
+        std::istringstream    s(line);
+        std::array<double, 4> v;
+        char                  comma;
+        if (!(s >> v[0] >> comma >> v[1] >> comma >> v[2] >> comma >> v[3]))
+          throw ExcInvalidInput("The entry <" + entry + ">: line " +
+                                std::to_string(line_number) + " of '" + file +
+                                "' is not 'time, x, traction_x, traction_y'.");
+        if (times.empty() || v[0] != times.back())
+          {
+            if (!times.empty() && v[0] < times.back())
+              throw ExcInvalidInput("The entry <" + entry +
+                                    ">: the records of '" + file +
+                                    "' are not in time order (line " +
+                                    std::to_string(line_number) + ").");
+            times.push_back(v[0]);
+            records.emplace_back();
+          }
+        records.back().push_back({{v[1], v[2], v[3]}});
+      }
+    if (times.empty())
+      throw ExcInvalidInput("The entry <" + entry + ">: '" + file +
+                            "' holds no traction record.");
+    for (auto &r : records)
+      std::sort(r.begin(), r.end(), [](const auto &a, const auto &b) {
+        return a[0] < b[0];
+      });
+  }
+
+  double
+  TabulatedTraction::record_value(const std::size_t  r,
+                                  const double       x,
+                                  const unsigned int component) const
+  {
+    const auto &rec = records[r];
+    if (x < rec.front()[0] || x > rec.back()[0])
+      return 0.;
+    const auto upper = std::lower_bound(rec.begin(),
+                                        rec.end(),
+                                        x,
+                                        [](const auto &a, const double value) {
+                                          return a[0] < value;
+                                        });
+    if (upper == rec.begin())
+      return (*upper)[1 + component];
+    const auto   lower = upper - 1;
+    const double dx    = (*upper)[0] - (*lower)[0];
+    const double w     = dx > 0. ? (x - (*lower)[0]) / dx : 1.;
+    return (1. - w) * (*lower)[1 + component] + w * (*upper)[1 + component];
+  }
+
+  double
+  TabulatedTraction::value(const dealii::Point<dim> &p,
+                           const unsigned int        component) const
+  {
+    const double t = this->get_time();
+    if (t <= times.front())
+      return record_value(0, p[0], component);
+    if (t >= times.back())
+      return record_value(times.size() - 1, p[0], component);
+    const std::size_t b =
+      std::upper_bound(times.begin(), times.end(), t) - times.begin();
+    const double w = (t - times[b - 1]) / (times[b] - times[b - 1]);
+    return (1. - w) * record_value(b - 1, p[0], component) +
+           w * record_value(b, p[0], component);
   }
 } // namespace impinge

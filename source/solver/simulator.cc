@@ -87,8 +87,13 @@ namespace impinge
     triangulation.refine_global(prm.refinement.initial_global_refinements);
     refine_regions();
 
-    traction = std::make_unique<ParsedVectorFunction>(
-      prm.boundary_conditions.traction_function);
+    if (prm.boundary_conditions.traction_file.empty())
+      traction = std::make_unique<ParsedVectorFunction>(
+        prm.boundary_conditions.traction_function);
+    else
+      traction = std::make_unique<TabulatedTraction>(
+        prm.boundary_conditions.traction_file,
+        "Boundary conditions/Traction file");
     dirichlet = std::make_unique<FieldFunction>(
       prm.boundary_conditions.displacement_function,
       prm.boundary_conditions.velocity_function);

@@ -91,7 +91,9 @@ namespace impinge
       double contact_time = -1.;
       /** With fluid and solid cells: "two-way" solves fluid, mesh and solid
        * in one Newton system; "rigid" holds the solid at rest (v = u = 0 on
-       * every solid DoF), so that the substrate surface is a no-slip wall. */
+       * every solid DoF), so that the substrate surface is a no-slip wall;
+       * "one-way" runs the fluid on a rigid wall, then the solid under the
+       * recorded wall traction (solver/one_way.h). */
       std::string coupling = "two-way";
 
       static void
@@ -254,10 +256,12 @@ namespace impinge
       std::set<dealii::types::boundary_id> prescribed;
       /** Fluid open boundaries: traction -p_open n, backflow term. */
       std::set<dealii::types::boundary_id> open;
-      double                               open_pressure = 0.;    ///< [Pa]
-      VectorFunction                       traction_function;     ///< [Pa]
-      VectorFunction                       displacement_function; ///< [m]
-      VectorFunction                       velocity_function;     ///< [m/s]
+      double                               open_pressure = 0.; ///< [Pa]
+      VectorFunction                       traction_function;  ///< [Pa]
+      /** Wall traction history that replaces traction_function, or empty. */
+      std::string    traction_file;
+      VectorFunction displacement_function; ///< [m]
+      VectorFunction velocity_function;     ///< [m/s]
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
@@ -298,10 +302,15 @@ namespace impinge
       double       time_interval = 0.; ///< write VTU every T [s]; 0: off
       std::string  summary_file;       ///< physics summary, or empty
       bool         progress = true;
+      /** Write the fluid's wall traction every step (wall_traction.csv). */
+      bool wall_traction = false;
       /** t* values at which wall and axis profiles are written. */
       std::vector<double> profile_times;
       double profile_height = 0.; ///< y of the wall profile line [m]
       dealii::types::boundary_id wall_id = BoundaryId::surface;
+      /** Boundaries whose fluid force (with the interface's) is written as
+       * fluid_force_x, fluid_force_y (drag and lift). */
+      std::set<dealii::types::boundary_id> force_ids;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

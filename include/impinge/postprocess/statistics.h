@@ -21,6 +21,9 @@ namespace impinge
     dealii::Tensor<1, dim> from_fluid;
     /** Force of the Fixed supports on the solid [N]. */
     dealii::Tensor<1, dim> support;
+    /** Force of the fluid on the <Output/Force boundaries> (minus the fluid
+     * cells' residual summed over their velocity rows) [N]. */
+    dealii::Tensor<1, dim> on_boundaries;
     /** sum_i on_solid_i (u_i - u_i,old) over the step [J]. */
     double work_increment = 0.;
   };

@@ -6,7 +6,10 @@
 
 #include <impinge/core/parameters.h>
 
+#include <array>
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace impinge
 {
@@ -101,6 +104,44 @@ namespace impinge
     const double                epsilon;
     ParsedVectorFunction        displacement, velocity;
     dealii::FunctionParser<dim> phase_field;
+  };
+
+  /**
+   * A traction [Pa] on a wall y = const from a recorded history
+   * (wall_traction.csv: time, x, traction_x, traction_y per line, records
+   * in time order, points of one record in any order): linear in x within
+   * a record and linear in time between records; zero outside the x range
+   * of a record, the last record held after it. This is how the one-way
+   * coupling hands the fluid's load to the solid: the traction is a
+   * function of the wall coordinate x only, which is exact for the flat
+   * substrate of the generated layout.
+   */
+  class TabulatedTraction : public dealii::Function<dim>
+  {
+  public:
+    /** Reads @p file; throws ExcInvalidInput naming @p entry on a
+     * malformed or empty file. */
+    TabulatedTraction(const std::string &file, const std::string &entry);
+
+    double
+    value(const dealii::Point<dim> &p,
+          const unsigned int        component) const override;
+
+    /** Number of time records read. */
+    std::size_t
+    n_records() const
+    {
+      return times.size();
+    }
+
+  private:
+    /** Traction of record @p r at wall coordinate @p x. */
+    double
+    record_value(std::size_t r, double x, unsigned int component) const;
+
+    std::vector<double> times;
+    /** Per record: (x, t_x, t_y) sorted by x. */
+    std::vector<std::vector<std::array<double, 3>>> records;
   };
 } // namespace impinge
 

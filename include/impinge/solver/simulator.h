@@ -190,6 +190,10 @@ namespace impinge
     open_output();
     void
     write_time_series_row();
+    /** Append the fluid's wall traction of the current state to
+     * wall_traction.csv (Output/Wall traction). */
+    void
+    write_wall_traction();
     void
     write_vtu();
     void
@@ -252,9 +256,17 @@ namespace impinge
     /** Owned displacement rows (block numbering) of the fluid's mesh
      * equation, for the preconditioner; set with solid_dof. */
     dealii::IndexSet mesh_rows;
-    /** For each locally relevant DoF: 1 if it touches a fluid and a solid
-     * cell (the fluid-solid interface), 2 if it lies on a <Boundary
-     * conditions/Fixed> boundary of a solid cell (a support). */
+    /** Bits of load_dof. */
+    struct LoadDof
+    {
+      /** Touches a fluid and a solid cell: the fluid-solid interface. */
+      static constexpr char interface = 1;
+      /** On a <Boundary conditions/Fixed> face of a solid cell. */
+      static constexpr char support = 2;
+      /** On an <Output/Force boundaries> face of a fluid cell. */
+      static constexpr char force_boundary = 4;
+    };
+    /** LoadDof bits of each locally relevant DoF. */
     std::vector<char> load_dof;
     /** The loads of the last residual evaluation: the solid cells' and the
      * fluid cells' residuals summed over the interface velocity rows, the
@@ -283,6 +295,7 @@ namespace impinge
     RunStatistics                               stats;
     std::vector<std::pair<double, std::string>> pvd_records;
     std::unique_ptr<std::ofstream>              time_series;
+    std::unique_ptr<std::ofstream>              wall_traction_file;
 
     // Per-step counters.
     unsigned int newton_iterations  = 0;
