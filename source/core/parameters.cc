@@ -1141,6 +1141,14 @@ namespace impinge
                         "the fluid exerts on the wall). The input of a "
                         "one-way solid run (<Boundary conditions/Traction "
                         "file>).");
+      prm.declare_entry("Points",
+                        "",
+                        Patterns::Anything(),
+                        "Points 'x1, y1; x2, y2' of the reference "
+                        "configuration whose displacement, velocity and "
+                        "pressure are written every step to points.csv "
+                        "(u_x, u_y [m], v_x, v_y [m/s], p [Pa] per point) "
+                        "and, at the end, to the summary [m].");
       prm.declare_entry("Force boundaries",
                         "",
                         Patterns::List(Patterns::Integer(0, 255)),
@@ -1174,6 +1182,26 @@ namespace impinge
       wall_id =
         static_cast<types::boundary_id>(prm.get_integer("Wall boundary id"));
       force_ids = parse_ids(prm.get("Force boundaries"));
+      points.clear();
+      for (const auto &text :
+           Utilities::split_string_list(prm.get("Points"), ';'))
+        {
+          if (text.empty())
+            continue;
+          const auto xy = Utilities::split_string_list(text, ',');
+          try
+            {
+              if (xy.size() != dim)
+                throw std::invalid_argument(text);
+              points.emplace_back(Utilities::string_to_double(xy[0]),
+                                  Utilities::string_to_double(xy[1]));
+            }
+          catch (...)
+            {
+              input_error("Output/Points",
+                          "holds '" + text + "', not a point 'x, y'.");
+            }
+        }
       prm.leave_subsection();
       if (directory.empty())
         input_error("Output/Directory", "must not be empty.");

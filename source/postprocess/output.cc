@@ -3,6 +3,8 @@
 
 #include <deal.II/fe/fe_values.h>
 
+#include <deal.II/grid/grid_tools.h>
+
 #include <deal.II/numerics/data_out.h>
 
 #include <impinge/geometry/mesh.h>
@@ -278,6 +280,15 @@ namespace impinge
         AssertThrow(*time_series,
                     ExcMessage("Cannot write to the output folder <" + dir +
                                "> (<Output/Directory>)."));
+        if (!prm.output.points.empty())
+          {
+            points_file = std::make_unique<std::ofstream>(dir + "/points.csv");
+            *points_file << "time";
+            for (unsigned int k = 1; k <= prm.output.points.size(); ++k)
+              for (const char *name : {"u_x", "u_y", "v_x", "v_y", "p"})
+                *points_file << ',' << name << '_' << k;
+            *points_file << '\n';
+          }
         if (prm.output.wall_traction)
           {
             wall_traction_file =
@@ -317,6 +328,69 @@ namespace impinge
     if (has_fluid)
       pcout << "; interface thickness " << interface_thickness << " m";
     pcout << std::endl;
+  }
+
+  std::vector<double>
+  Simulator::point_values() const
+  {
+    // The owning rank of the first cell found around a point evaluates the
+    // solution there; a vertex shared by cells of several ranks is taken
+    // from the lowest of them.
+    const auto        &pts = prm.output.points;
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
+    const unsigned int none = Utilities::MPI::n_mpi_processes(mpi_communicator);
+    std::vector<double>       values(5 * pts.size(), 0.);
+    std::vector<unsigned int> owner(pts.size(), none);
+    std::vector<
+      std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>>>
+      found(pts.size());
+    for (unsigned int k = 0; k < pts.size(); ++k)
+      {
+        try
+          {
+            found[k] =
+              GridTools::find_active_cell_around_point(mapping, dofs, pts[k]);
+            if (found[k].first.state() == IteratorState::valid &&
+                found[k].first->is_locally_owned())
+              owner[k] = rank;
+          }
+        catch (...)
+          {
+            // Not among this rank's cells.
+          }
+      }
+    MPI_Allreduce(MPI_IN_PLACE,
+                  owner.data(),
+                  owner.size(),
+                  MPI_UNSIGNED,
+                  MPI_MIN,
+                  mpi_communicator);
+    Vector<double> local(Layout::n_components);
+    for (unsigned int k = 0; k < pts.size(); ++k)
+      if (owner[k] == rank)
+        {
+          const Quadrature<dim> q(
+            GeometryInfo<dim>::project_to_unit_cell(found[k].second));
+          FEValues<dim> fev(mapping, fe, q, update_values);
+          fev.reinit(found[k].first);
+          std::vector<Vector<double>> v(1,
+                                        Vector<double>(Layout::n_components));
+          fev.get_function_values(current, v);
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              values[5 * k + d]     = v[0][Layout::displacement + d];
+              values[5 * k + 2 + d] = v[0][Layout::velocity + d];
+            }
+          values[5 * k + 4] = v[0][Layout::pressure];
+        }
+    MPI_Allreduce(MPI_IN_PLACE,
+                  values.data(),
+                  values.size(),
+                  MPI_DOUBLE,
+                  MPI_SUM,
+                  mpi_communicator);
+    return values;
   }
 
   void
@@ -377,6 +451,18 @@ namespace impinge
   {
     if (prm.output.wall_traction && has_fluid)
       write_wall_traction();
+    if (!prm.output.points.empty())
+      {
+        const auto values = point_values();
+        if (points_file)
+          {
+            *points_file << sci(current_time, 12);
+            for (const double v : values)
+              *points_file << ',' << sci(v, 10);
+            *points_file << '\n';
+            points_file->flush();
+          }
+      }
     if (!time_series)
       return;
     const auto &q = stats.last;
@@ -615,6 +701,9 @@ namespace impinge
             << get("refinement") << " peak_memory_MB " << mem << std::endl;
     }
 
+    // Collective: before rank 0 alone goes on.
+    const std::vector<double> at_points =
+      prm.output.points.empty() ? std::vector<double>() : point_values();
     if (prm.output.summary_file.empty() ||
         Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
       return;
@@ -626,6 +715,10 @@ namespace impinge
         << "final time [s]: " << sci(current_time) << '\n'
         << "cells: " << triangulation.n_global_active_cells() << '\n'
         << "DoFs: " << dofs.n_dofs() << '\n';
+    for (unsigned int k = 0; k < prm.output.points.size(); ++k)
+      out << "final u at point " << k + 1
+          << " [m]: " << sci(at_points[5 * k], 4) << ' '
+          << sci(at_points[5 * k + 1], 4) << '\n';
     const bool quasi_static = prm.time_stepping.quasi_static;
     if (has_solid)
       {

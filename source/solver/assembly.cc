@@ -986,7 +986,10 @@ namespace impinge
                       loads.from_fluid[d] -= R[i];
                     if ((kind & LoadDof::support) && solid)
                       loads.support[d] += R[i];
-                    if ((kind & LoadDof::force_boundary) && !solid)
+                    // A DoF on both (where a beam meets its support) counts
+                    // once, with the interface.
+                    if ((kind & LoadDof::force_boundary) &&
+                        !(kind & LoadDof::interface) && !solid)
                       loads.on_boundaries[d] -= R[i];
                   }
             newton_constraints.distribute_local_to_global(cell_rhs,

@@ -163,22 +163,23 @@ namespace impinge
                   {
                     const auto k = locally_relevant.index_within_set(i);
                     if (solid_dof[k])
-                      load_dof[k] = 1;
+                      load_dof[k] |= LoadDof::interface;
                   }
               }
-            else
-              for (const auto f : cell->face_indices())
-                if (cell->at_boundary(f) && prm.boundary_conditions.fixed.count(
-                                              cell->face(f)->boundary_id()))
-                  {
-                    cell->face(f)->get_dof_indices(face_dofs);
-                    for (const auto i : face_dofs)
-                      {
-                        const auto k = locally_relevant.index_within_set(i);
-                        if (load_dof[k] == 0)
-                          load_dof[k] = 2;
-                      }
-                  }
+            for (const auto f : cell->face_indices())
+              if (cell->at_boundary(f))
+                {
+                  const auto id = cell->face(f)->boundary_id();
+                  const bool marked =
+                    solid ? prm.boundary_conditions.fixed.count(id) > 0 :
+                            prm.output.force_ids.count(id) > 0;
+                  if (!marked)
+                    continue;
+                  cell->face(f)->get_dof_indices(face_dofs);
+                  for (const auto i : face_dofs)
+                    load_dof[locally_relevant.index_within_set(i)] |=
+                      solid ? LoadDof::support : LoadDof::force_boundary;
+                }
           }
     }
     // Owned displacement rows (block numbering) of DoFs that touch no solid

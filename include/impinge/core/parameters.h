@@ -308,6 +308,9 @@ namespace impinge
       std::vector<double> profile_times;
       double profile_height = 0.; ///< y of the wall profile line [m]
       dealii::types::boundary_id wall_id = BoundaryId::surface;
+      /** Points (in the reference configuration) whose u, v and p are
+       * written every step to points.csv [m]. */
+      std::vector<dealii::Point<dim>> points;
       /** Boundaries whose fluid force (with the interface's) is written as
        * fluid_force_x, fluid_force_y (drag and lift). */
       std::set<dealii::types::boundary_id> force_ids;

@@ -69,6 +69,19 @@ namespace impinge
     bool
     do_time_step(double dt);
 
+    /**
+     * Check the assembled Jacobian of a step of size @p dt against central
+     * finite differences of the residual, along a pseudo-random direction
+     * (solver/verification.cc). The state is the current one moved off the
+     * old state by @p offset times a pseudo-random field (scaled per block,
+     * the displacement by @p displacement_offset [m]), so that mesh velocity,
+     * convection and the time terms are all non-zero. Returns
+     * |J d - FD(d)| / |J d| over the unconstrained rows; the state is
+     * restored.
+     */
+    double
+    jacobian_error(double dt, double offset, double displacement_offset);
+
     /** @name Access for tests and postprocessing. */
     /** @{ */
     const dealii::DoFHandler<dim> &
@@ -190,6 +203,10 @@ namespace impinge
     open_output();
     void
     write_time_series_row();
+    /** u, v, p at the <Output/Points> of the current state, (u_x, u_y,
+     * v_x, v_y, p) per point, on every rank. */
+    std::vector<double>
+    point_values() const;
     /** Append the fluid's wall traction of the current state to
      * wall_traction.csv (Output/Wall traction). */
     void
@@ -296,6 +313,7 @@ namespace impinge
     std::vector<std::pair<double, std::string>> pvd_records;
     std::unique_ptr<std::ofstream>              time_series;
     std::unique_ptr<std::ofstream>              wall_traction_file;
+    std::unique_ptr<std::ofstream>              points_file;
 
     // Per-step counters.
     unsigned int newton_iterations  = 0;

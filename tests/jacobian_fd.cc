@@ -1,0 +1,80 @@
+// The Newton Jacobian of the whole ALE fluid-solid system against central
+// finite differences of the residual. A water drop falls onto a soft
+// elastic substrate (two-way coupling, harmonic mesh motion, surface
+// tension, gravity), planar and axisymmetric, on a small adaptive mesh with
+// hanging nodes; after two steps the state is moved off the old state in
+// every field (so that mesh velocity, convection, the ALE geometry terms
+// and the time terms are all active, the mesh visibly deformed) and the
+// assembled J d is compared with (R(x + e d) - R(x - e d)) / 2e along a
+// pseudo-random direction d. An exact (Sacado) Jacobian agrees to about
+// 1e-9; a missing term gives 1e-3 or more.
+
+#include <impinge/solver/simulator.h>
+
+#include <sstream>
+
+#include "tests.h"
+
+using namespace dealii;
+using namespace impinge;
+
+namespace
+{
+  std::string
+  input(const bool axisymmetric, const bool supg)
+  {
+    std::ostringstream s;
+    s << "subsection Geometry\n"
+      << "  set Coordinate system = "
+      << (axisymmetric ? "axisymmetric" : "planar") << "\n"
+      << "  set Width = 1\n  set Fluid height = 1\n  set Solid height = 0.5\n"
+      << "  set Solid region = true\n  set Coarse cell size = 0.25\nend\n"
+      << "subsection Solid\n  set Density = 1500\n"
+      << "  set Young's modulus = 2e5\n  set Poisson ratio = 0.3\nend\n"
+      << "subsection Physics\n  set Gravity = 0, -10\n"
+      << "  set Coupling = two-way\n  set Reference length = 0.25\n"
+      << "  set Reference velocity = 1\nend\n"
+      << "subsection Fluid\n"
+      << "  set Liquid density = 1000\n  set Liquid viscosity = 0.1\n"
+      << "  set Gas density = 10\n  set Gas viscosity = 0.01\n"
+      << "  set Surface tension = 1\n  set Mesh motion = harmonic\n"
+      << "  set SUPG = " << (supg ? "true" : "false") << "\nend\n"
+      << "subsection Time stepping\n  set Scheme = theta\n  set Theta = 1\n"
+      << "  set Time step = 0.02\n  set CFL number = 0\n"
+      << "  set End time = 0.04\nend\n"
+      << "subsection Mesh refinement\n"
+      << "  set Initial global refinements = 1\n  set Maximum level = 2\n"
+      << "  set Interface refinement = true\nend\n"
+      << "subsection Linear solver\n  set Method = direct\nend\n"
+      << "subsection Boundary conditions\n"
+      << "  set Roller = 0, 3, 5\n  set Fixed = 2\n  set Open = 4\nend\n"
+      << "subsection Initial conditions\n  set Drop radius = 0.25\n"
+      << "  set Drop center = " << (axisymmetric ? "0" : "0.5")
+      << ", 0.3\n  set Drop velocity = 0, -1\nend\n"
+      << "subsection Output\n  set Directory = output_jacobian_fd\n"
+      << "  set Progress = false\nend\n";
+    return s.str();
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  auto                            &out = impinge_tests::output();
+  for (const bool axi : {false, true})
+    for (const bool supg : {false, true})
+      {
+        Parameters::All  parameters;
+        ParameterHandler prm;
+        parameters.read_from_string(input(axi, supg), prm);
+        Simulator sim(parameters, MPI_COMM_WORLD);
+        sim.run();
+        const double error = sim.jacobian_error(0.02, 0.1, 1e-3);
+        out << (axi ? "axisymmetric" : "planar")
+            << (supg ? ", SUPG" : ", Galerkin")
+            << ": |J d - FD| / |J d| below 1e-6: "
+            << (error < 1e-6 ? "yes" : "NO") << std::endl;
+        std::cerr << "jacobian error " << error << std::endl;
+      }
+}
