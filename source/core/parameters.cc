@@ -7,6 +7,7 @@
 #include <impinge/core/parameters.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -27,6 +28,24 @@ namespace impinge
           ids.insert(
             static_cast<types::boundary_id>(Utilities::string_to_int(s)));
         return ids;
+      }
+
+      /** Folder of the parameter file being read ("" for a string). */
+      std::string input_directory;
+
+      /** A file named in the input: as given if it exists there (absolute,
+       * or relative to the working directory), else relative to the
+       * parameter file's folder if it exists there; unchanged otherwise
+       * (the caller reports it). */
+      std::string
+      resolve_input_path(const std::string &name)
+      {
+        if (name.empty() || std::ifstream(name) || input_directory.empty() ||
+            std::filesystem::path(name).is_absolute())
+          return name;
+        const std::string beside =
+          (std::filesystem::path(input_directory) / name).string();
+        return std::ifstream(beside) ? beside : name;
       }
 
       /** Throw an input error naming the entry. */
@@ -105,8 +124,9 @@ namespace impinge
       prm.declare_entry("Mesh file",
                         "",
                         Patterns::Anything(),
-                        "A gmsh .msh file (path relative to the working "
-                        "directory) with material ids 0 (fluid) / 1 (solid) "
+                        "A gmsh .msh file (a relative path is taken from the "
+                        "working directory, else from the parameter file's "
+                        "folder) with material ids 0 (fluid) / 1 (solid) "
                         "as physical surface tags and boundary ids as physical "
                         "line tags. Empty: generate the box layout.");
       prm.leave_subsection();
@@ -126,7 +146,7 @@ namespace impinge
       with_fluid        = prm.get_bool("Fluid region");
       with_solid        = prm.get_bool("Solid region");
       coarse_cell_size  = prm.get_double("Coarse cell size");
-      mesh_file         = prm.get("Mesh file");
+      mesh_file         = resolve_input_path(prm.get("Mesh file"));
       prm.leave_subsection();
 
       if (mesh_file.empty())
@@ -779,8 +799,9 @@ namespace impinge
                         "time [s], x [m], traction_x, traction_y [Pa]), "
                         "linear in x and t, zero outside the recorded x "
                         "range, held after the last record; it replaces "
-                        "<Traction function>. A relative path is relative to "
-                        "the working directory.");
+                        "<Traction function>. A relative path is taken from "
+                        "the working directory, else from the parameter "
+                        "file's folder.");
       prm.enter_subsection("Traction function");
       VectorFunction::declare_parameters(prm, "0; 0");
       prm.leave_subsection();
@@ -804,7 +825,7 @@ namespace impinge
       prescribed    = parse_ids(prm.get("Prescribed displacement"));
       open          = parse_ids(prm.get("Open"));
       open_pressure = prm.get_double("Open pressure");
-      traction_file = prm.get("Traction file");
+      traction_file = resolve_input_path(prm.get("Traction file"));
       if (!traction_file.empty() && !std::ifstream(traction_file))
         input_error("Boundary conditions/Traction file",
                     "names '" + traction_file + "', which cannot be read.");
@@ -1295,7 +1316,10 @@ namespace impinge
     void
     All::read(const std::string &file, ParameterHandler &prm)
     {
-      input_file = file;
+      input_file      = file;
+      input_directory = std::filesystem::path(file).parent_path().string();
+      if (input_directory.empty())
+        input_directory = ".";
       declare_parameters(prm);
       if (!std::ifstream(file))
         throw ExcInvalidInput("The parameter file '" + file +
@@ -1330,7 +1354,8 @@ namespace impinge
     void
     All::read_from_string(const std::string &text, ParameterHandler &prm)
     {
-      input_file = "<string>";
+      input_file      = "<string>";
+      input_directory = "";
       declare_parameters(prm);
       prm.parse_input_from_string(text, "", false);
       parse_parameters(prm);

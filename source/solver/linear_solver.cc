@@ -420,8 +420,16 @@ namespace impinge
         preconditioner_is_current = true;
       }
 
+    // Inexact Newton: no need to solve below a tenth of the residual at
+    // which Newton stops. Without this floor a late Newton step of a
+    // coupled run chases |r| ~ 1e-13, the round-off level of the stiff
+    // solid rows, and FGMRES runs into its iteration limit.
+    const double newton_target =
+      std::max(prm.newton.absolute_residual_tolerance,
+               prm.newton.relative_residual_tolerance * reference_residual);
     SolverControl control(ls.max_iterations,
-                          ls.relative_tolerance * system_rhs.l2_norm(),
+                          std::max(ls.relative_tolerance * system_rhs.l2_norm(),
+                                   0.1 * newton_target),
                           false,
                           false);
     try

@@ -119,6 +119,11 @@ namespace impinge
     StepQuantities
     compute_step_quantities() const;
 
+    /** u, v, p at the <Output/Points> of the current state, (u_x, u_y,
+     * v_x, v_y, p) per point, on every rank (collective). */
+    std::vector<double>
+    point_values() const;
+
   private:
     /** The fluid entries of @p q (liquid volume, wall load, ...). */
     void
@@ -203,10 +208,6 @@ namespace impinge
     open_output();
     void
     write_time_series_row();
-    /** u, v, p at the <Output/Points> of the current state, (u_x, u_y,
-     * v_x, v_y, p) per point, on every rank. */
-    std::vector<double>
-    point_values() const;
     /** Append the fluid's wall traction of the current state to
      * wall_traction.csv (Output/Wall traction). */
     void
