@@ -1,6 +1,8 @@
 #!/bin/bash
-# Usage: contrib/benchmark_droplet.sh [levels] [density ratios] [steps]
-#   levels          maximum refinement levels of prm/droplet_impact_rigid.prm,
+# Usage: [CASE=name] contrib/benchmark_droplet.sh [levels] [density ratios] [steps]
+#   CASE            the case file prm/CASE.prm, default droplet_impact_rigid
+#                   (droplet_impact_two_way: the coupled case)
+#   levels          maximum refinement levels of the case,
 #                   default "3 4 5" (finest cell R/16, R/32, R/64)
 #   density ratios  rho_l / rho_g at the middle level, default "10 100 815"
 #   steps           time steps per run, default 12
@@ -15,6 +17,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 levels="${1:-3 4 5}"
 ratios="${2:-10 100 815}"
 steps="${3:-12}"
+case_name="${CASE:-droplet_impact_rigid}"
 work="${BENCHMARK_DIR:-$IMPINGE_BUILD/benchmark_droplet}"
 mkdir -p "$work"
 cd "$work"
@@ -22,17 +25,17 @@ impinge_build > /dev/null
 
 run_case()
 {
-  local level="$1" ratio="$2" name="level${1}_ratio${2}"
+  local level="$1" ratio="$2" name="${case_name}_level${1}_ratio${2}"
   local rho_g
   rho_g=$(/usr/bin/python3 -c "print(998.2 / $ratio)")
   sed -e "s/set Maximum level              = 5/set Maximum level              = $level/" \
       -e "s/31.25e-6, 5/31.25e-6, $level/" \
       -e "s/set Gas density      = 1.225/set Gas density      = $rho_g/" \
-      -e "s#output/droplet_impact_rigid/summary.txt##" \
-      -e "s#output/droplet_impact_rigid#$name#" \
+      -e "s#output/$case_name/summary.txt##" \
+      -e "s#output/$case_name#$name#" \
       -e "s/set Profile times  = .*/set Profile times  =/" \
       -e "s/set Time interval  = 5e-8/set Time interval  = 0/" \
-      "$IMPINGE_ROOT/prm/droplet_impact_rigid.prm" > "$name.prm"
+      "$IMPINGE_ROOT/prm/$case_name.prm" > "$name.prm"
   printf 'subsection Time stepping\n  set Maximum number of steps = %s\nend\n' "$steps" >> "$name.prm"
   printf 'subsection Output\n  set Progress = false\nend\n' >> "$name.prm"
   local start end line
