@@ -14,6 +14,7 @@
 #include <impinge/solver/block_preconditioner.h>
 #include <impinge/solver/simulator.h>
 
+#include <array>
 #include <cmath>
 
 namespace impinge
@@ -979,8 +980,9 @@ namespace impinge
                     if ((kind & LoadDof::interface) && solid)
                       {
                         loads.on_solid[d] += R[i];
-                        loads.work_increment +=
-                          R[i] * (x[u_of[i]] - x_old[u_of[i]]);
+                        if (u_of[i] != numbers::invalid_unsigned_int)
+                          loads.work_increment +=
+                            R[i] * (x[u_of[i]] - x_old[u_of[i]]);
                       }
                     else if (kind & LoadDof::interface)
                       loads.from_fluid[d] -= R[i];
@@ -1008,20 +1010,30 @@ namespace impinge
     system_rhs.compress(VectorOperation::add);
     if (track_loads)
       {
+        // One reduction for all of them.
+        std::array<double, 4 * dim + 1> sums;
         for (unsigned int d = 0; d < dim; ++d)
           {
-            loads.on_solid[d] =
-              Utilities::MPI::sum(loads.on_solid[d], mpi_communicator);
-            loads.from_fluid[d] =
-              Utilities::MPI::sum(loads.from_fluid[d], mpi_communicator);
-            loads.support[d] =
-              Utilities::MPI::sum(loads.support[d], mpi_communicator);
-            loads.on_boundaries[d] =
-              Utilities::MPI::sum(loads.on_boundaries[d], mpi_communicator);
+            sums[d]           = loads.on_solid[d];
+            sums[dim + d]     = loads.from_fluid[d];
+            sums[2 * dim + d] = loads.support[d];
+            sums[3 * dim + d] = loads.on_boundaries[d];
           }
-        loads.work_increment =
-          Utilities::MPI::sum(loads.work_increment, mpi_communicator);
-        interface_loads = loads;
+        sums[4 * dim] = loads.work_increment;
+        MPI_Allreduce(MPI_IN_PLACE,
+                      sums.data(),
+                      sums.size(),
+                      MPI_DOUBLE,
+                      MPI_SUM,
+                      mpi_communicator);
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            interface_loads.on_solid[d]      = sums[d];
+            interface_loads.from_fluid[d]    = sums[dim + d];
+            interface_loads.support[d]       = sums[2 * dim + d];
+            interface_loads.on_boundaries[d] = sums[3 * dim + d];
+          }
+        interface_loads.work_increment = sums[4 * dim];
       }
     return system_rhs.l2_norm();
   }
