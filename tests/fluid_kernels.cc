@@ -79,6 +79,21 @@ main(int argc, char **argv)
         << (worst < 1e-14 ? "yes" : "NO") << std::endl;
   }
   {
+    // Wall y = 0 below the fluid (outward normal -e_y): pressure p pushes
+    // the wall down, the shear flow v_x = s y drags it along +x with mu s.
+    const double   p = 3., mu = 0.5, shear = 2.;
+    Tensor<1, dim> n;
+    n[1] = -1.;
+    Tensor<2, dim> grad_v;
+    grad_v[0][1]           = shear;
+    const Tensor<1, dim> t = wall_traction(p, mu, grad_v, n);
+    out << "wall traction: pressure normal, viscous shear tangential: "
+        << (std::abs(t[1] + p) < 1e-15 && std::abs(t[0] - mu * shear) < 1e-15 ?
+              "yes" :
+              "NO")
+        << std::endl;
+  }
+  {
     Tensor<2, 3> L;
     L[0][0] = 0.3, L[0][1] = 1.2, L[1][0] = -0.4, L[1][1] = 0.5, L[2][2] = -0.1;
     const Tensor<2, 3> s = newtonian_stress(L, 2., 0.7);

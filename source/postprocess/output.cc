@@ -221,9 +221,11 @@ namespace impinge
                       ffev.JxW(k) * (axi ? 2. * numbers::PI * X[0] : 1.);
                     // Normal force on the wall: -n.sigma.n with the fluid's
                     // outward normal n.
-                    const double tau_nn =
-                      2. * fp.viscosity(phif[k]) * (n * (gvf[k] * n));
-                    force += (pf[k] - tau_nn) * w;
+                    force += FluidKernels::wall_traction(pf[k],
+                                                         fp.viscosity(phif[k]),
+                                                         gvf[k],
+                                                         n) *
+                             n * w;
                     wall_p = std::max(wall_p, pf[k]);
                     if (phif[k] > 0.5)
                       wetted = std::max(wetted, X[0]);
@@ -396,9 +398,9 @@ namespace impinge
   void
   Simulator::write_wall_traction()
   {
-    // The force per area the fluid exerts on the wall, -sigma n with the
-    // fluid's outward normal n and sigma = -p I + 2 mu(phi) D(v), at the
-    // face quadrature points of the wall; rank 0 writes all ranks' points.
+    // The force per area the fluid exerts on the wall
+    // (FluidKernels::wall_traction) at the face quadrature points of the
+    // wall; rank 0 writes all ranks' points.
     const auto                 &fp = prm.fluid;
     const QGauss<dim - 1>       face_quadrature(fe.degree + 1);
     FEFaceValues<dim>           ffev(mapping,
@@ -425,11 +427,11 @@ namespace impinge
                 .get_function_gradients(current, gvf);
               for (unsigned int k = 0; k < nf; ++k)
                 {
-                  const Tensor<1, dim> &n = ffev.normal_vector(k);
-                  const Tensor<2, dim>  sigma =
-                    -pf[k] * unit_symmetric_tensor<dim>() +
-                    fp.viscosity(phif[k]) * (gvf[k] + transpose(gvf[k]));
-                  const Tensor<1, dim> t = -(sigma * n);
+                  const Tensor<1, dim> t =
+                    FluidKernels::wall_traction(pf[k],
+                                                fp.viscosity(phif[k]),
+                                                gvf[k],
+                                                ffev.normal_vector(k));
                   local.push_back(ffev.quadrature_point(k)[0]);
                   local.push_back(t[0]);
                   local.push_back(t[1]);

@@ -174,6 +174,21 @@ namespace impinge
         f[d] = gamma * (epsilon * grad_phi[d] + phi * (1. - phi) * n[d]);
       return f;
     }
+
+    /**
+     * The force per area the fluid exerts on a wall, -sigma n with
+     * sigma = -p I + mu (grad v + grad v^T) and the fluid's outward normal
+     * @p n (pointing into the wall). Its normal part t.n is the wall load
+     * p - 2 mu n.(grad v) n.
+     */
+    inline Tensor<1, dim>
+    wall_traction(const double          p,
+                  const double          mu,
+                  const Tensor<2, dim> &grad_v,
+                  const Tensor<1, dim> &n)
+    {
+      return p * n - mu * ((grad_v + transpose(grad_v)) * n);
+    }
   } // namespace FluidKernels
 } // namespace impinge
 
