@@ -2,7 +2,8 @@
 """Figures of doc/fluid-validation.md from the output folders of the fluid
 runs. Usage:
   contrib/plot_fluid.py droplet DIR     # prm/droplet_impact_rigid.prm output
-  contrib/plot_fluid.py bubble DIR      # prm/rising_bubble.prm output
+  contrib/plot_fluid.py bubble DIR [LABEL DIR2 LABEL2 ...]
+                                        # prm/rising_bubble.prm output
   contrib/plot_fluid.py resolution DIR1 LABEL1 DIR2 LABEL2 ...
                                         # wall pressure of several droplet runs
 Writes PNG files into doc/figures/."""
@@ -60,20 +61,23 @@ def droplet(folder, name="droplet_rigid"):
     fig.savefig(os.path.join(FIG, name + "_profiles.png"), dpi=120)
 
 
-def bubble(folder):
-    ts = read(os.path.join(folder, "time_series.csv"))
+def bubble(*args):
+    """One folder, or pairs FOLDER LABEL: rise velocity, circularity and
+    centroid against Hysing's reference values (dashed)."""
+    pairs = [(args[0], None)] if len(args) == 1 else list(zip(args[::2], args[1::2]))
     fig, ax = plt.subplots(1, 3, figsize=(12, 3.5))
-    ax[0].plot(ts["time"], ts["phase_velocity_y"])
-    ax[0].axhline(0.2417, ls="--", c="gray")
-    ax[0].set_ylabel("rise velocity")
-    ax[1].plot(ts["time"], ts["circularity"])
-    ax[1].axhline(0.9013, ls="--", c="gray")
-    ax[1].set_ylabel("circularity")
-    ax[2].plot(ts["time"], ts["centroid_y"])
-    ax[2].axhline(1.0813, ls="--", c="gray")
-    ax[2].set_ylabel("centroid y")
-    for a in ax:
+    for folder, label in pairs:
+        ts = read(os.path.join(folder, "time_series.csv"))
+        ax[0].plot(ts["time"], ts["phase_velocity_y"], label=label)
+        ax[1].plot(ts["time"], ts["circularity"], label=label)
+        ax[2].plot(ts["time"], ts["centroid_y"], label=label)
+    for a, ref, name in zip(ax, (0.2417, 0.9013, 1.0813),
+                            ("rise velocity", "circularity", "centroid y")):
+        a.axhline(ref, ls="--", c="gray", lw=0.8)
+        a.set_ylabel(name)
         a.set_xlabel("t")
+    if pairs[0][1] is not None:
+        ax[0].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(FIG, "rising_bubble.png"), dpi=120)
 

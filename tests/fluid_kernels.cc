@@ -3,7 +3,11 @@
 // - F^{-1} F = I and J = det F for a block-diagonal F with a hoop stretch;
 // - the capillary stress is tangential (T g = 0 in the plane) with trace
 //   sigma |g| (planar) and 2 sigma |g| (axisymmetric, hoop direction);
+// - the semi-implicit capillary stress adds dt sigma |g| L P: nothing for
+//   a normal velocity gradient, all of a tangential or hoop one;
 // - the regularisation flux vanishes on the equilibrium profile;
+// - the level-line pieces of a linear field on a triangle are exact, and
+//   the circle assembled from them has its length and area;
 // - the Newtonian stress has trace -3 p + 2 mu div v;
 // - the potential flow around the drop is divergence-free outside it (with
 //   the hoop term v_r / r in axisymmetric) and its normal component matches
@@ -16,6 +20,7 @@
 #include <impinge/solver/functions.h>
 
 #include <cmath>
+#include <iomanip>
 
 #include "tests.h"
 
@@ -61,6 +66,37 @@ main(int argc, char **argv)
       }
   }
   {
+    // Semi-implicit surface tension: a velocity varying along the normal
+    // n = g/|g| adds nothing; one varying along the tangent t adds
+    // dt sigma |g| (a x t); the hoop strain v_r/r adds dt sigma |g| v_r/r.
+    Tensor<1, dim> g, t, a;
+    g[0] = 3., g[1] = -4., t[0] = 0.8, t[1] = 0.6, a[0] = 0.3, a[1] = -1.1;
+    const double       sigma = 2., dt = 0.1, norm = 5.;
+    const Tensor<2, 3> T =
+      capillary_stress(g, sigma, 0., CoordinateSystem::axisymmetric);
+    Tensor<2, 3> L_normal, L_tangential;
+    for (unsigned int i = 0; i < dim; ++i)
+      for (unsigned int j = 0; j < dim; ++j)
+        {
+          L_normal[i][j]     = a[i] * g[j] / norm;
+          L_tangential[i][j] = a[i] * t[j];
+        }
+    L_tangential[2][2] = 0.7;
+    const Tensor<2, 3> extra_n =
+      semi_implicit_capillary_stress(T, L_normal, dt) - T;
+    Tensor<2, 3> extra_t = semi_implicit_capillary_stress(T, L_tangential, dt);
+    extra_t -= T;
+    Tensor<2, 3> expected;
+    for (unsigned int i = 0; i < dim; ++i)
+      for (unsigned int j = 0; j < dim; ++j)
+        expected[i][j] = dt * sigma * norm * a[i] * t[j];
+    expected[2][2] = dt * sigma * norm * 0.7;
+    out << "semi-implicit capillary stress: no normal part: "
+        << (extra_n.norm() < 1e-13 ? "yes" : "NO")
+        << ", tangential and hoop parts dt sigma |g| L: "
+        << ((extra_t - expected).norm() < 1e-13 ? "yes" : "NO") << std::endl;
+  }
+  {
     // Profile phi(d) = 1/(1 + exp(d/eps)) along the normal n.
     const double   eps = 0.01;
     Tensor<1, dim> n;
@@ -92,6 +128,49 @@ main(int argc, char **argv)
               "yes" :
               "NO")
         << std::endl;
+  }
+  {
+    // A linear field x on the unit right triangle, level 1/2: the cut
+    // (0.5, 0)-(0.5, 0.5), the part (0.5, 0), (1, 0), (0.5, 0.5).
+    std::array<Tensor<1, dim>, 3> x;
+    x[1][0] = 1., x[2][1] = 1.;
+    const ContourPiece c     = contour_in_triangle(x, {{0., 1., 0.}}, 0.5);
+    const bool         exact = std::abs(c.length - 0.5) < 1e-15 &&
+                       std::abs(c.area - 0.125) < 1e-15 &&
+                       std::abs(c.length_x - 0.25) < 1e-15 &&
+                       std::abs(c.area_x - 0.125 * 2. / 3.) < 1e-15;
+    // The distance field of a circle (R = 0.3 about (0.5, 0.5)) sampled on
+    // a 64 x 64 grid of split squares: length and area second order in h.
+    double             length = 0., area = 0., area_x = 0.;
+    const unsigned int n = 64;
+    const double       h = 1. / n, R = 0.3;
+    auto               f = [&](const Tensor<1, dim> &y) {
+      Tensor<1, dim> d = y;
+      d[0] -= 0.5, d[1] -= 0.5;
+      return R - d.norm();
+    };
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int j = 0; j < n; ++j)
+        {
+          std::array<Tensor<1, dim>, 4> q;
+          for (unsigned int k = 0; k < 4; ++k)
+            q[k][0] = (i + (k % 2)) * h, q[k][1] = (j + k / 2) * h;
+          for (const auto &t : {std::array<unsigned int, 3>{{0, 1, 3}},
+                                std::array<unsigned int, 3>{{0, 3, 2}}})
+            {
+              const std::array<Tensor<1, dim>, 3> y = {
+                {q[t[0]], q[t[1]], q[t[2]]}};
+              const ContourPiece c =
+                contour_in_triangle(y, {{f(y[0]), f(y[1]), f(y[2])}}, 0.);
+              length += c.length, area += c.area, area_x += c.area_x;
+            }
+        }
+    const double pi = numbers::PI;
+    out << "contour in a triangle: exact for a linear field: "
+        << (exact ? "yes" : "NO") << std::fixed << std::setprecision(4)
+        << ", circle length / 2 pi R " << length / (2. * pi * R)
+        << ", area / pi R^2 " << area / (pi * R * R) << ", centroid x "
+        << area_x / area << std::defaultfloat << std::endl;
   }
   {
     Tensor<2, 3> L;

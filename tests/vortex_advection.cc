@@ -3,7 +3,8 @@
 // sin^2(pi y) sin(2 pi x)), T = 1, stretches a circle (R = 0.15 at
 // (0.5, 0.75)) and brings it back at t = T. The L1 distance to the initial
 // field must fall under refinement and the liquid volume must be conserved
-// (the walls carry no flux). Only the phase field is solved.
+// (the walls carry no flux). Only the phase field is solved. With the
+// phase-field limiter phi stays in [0, 1] and the volume is still conserved.
 
 #include <deal.II/base/quadrature_lib.h>
 
@@ -24,7 +25,7 @@ using namespace impinge;
 namespace
 {
   std::string
-  input(const unsigned int level)
+  input(const unsigned int level, const bool limiter = false)
   {
     const double       h = 0.25 / (1 << level);
     std::ostringstream s;
@@ -36,7 +37,9 @@ namespace
       << "  set Displacement degree = 1\nend\n"
       << "subsection Physics\n  set Gravity = 0, 0\nend\n"
       << "subsection Fluid\n  set Prescribed velocity = true\n"
-      << "  set Mobility = 1\n  set Surface tension = 0\nend\n"
+      << "  set Mobility = 1\n  set Surface tension = 0\n"
+      << "  set Phase field limiter = " << (limiter ? "true" : "false")
+      << "\nend\n"
       << "subsection Time stepping\n  set Time step = " << h << "\n"
       << "  set End time = 1\nend\n"
       << "subsection Mesh refinement\n"
@@ -117,4 +120,24 @@ main(int argc, char **argv)
     }
   out << "shape error smaller on the finer mesh: "
       << (errors[1] < errors[0] ? "yes" : "NO") << std::endl;
+
+  // The limiter keeps phi in [0, 1] at round-off and the volume unchanged,
+  // at about the same shape error.
+  {
+    Parameters::All  parameters;
+    ParameterHandler prm;
+    parameters.read_from_string(input(3, true), prm);
+    Simulator sim(parameters, MPI_COMM_WORLD);
+    sim.run();
+    const auto  &s = sim.statistics();
+    const double e = shape_error(sim, 0.5 * 0.25 / 8);
+    out << "with the limiter, h = 1/32: L1 shape error " << std::scientific
+        << std::setprecision(1) << e << std::defaultfloat
+        << ", volume conserved to 1e-8: "
+        << (s.max_volume_drift < 1e-8 ? "yes" : "NO")
+        << ", phi within [-1e-12, 1 + 1e-12]: "
+        << (s.min_phi > -1e-12 && s.max_phi < 1. + 1e-12 ? "yes" : "NO")
+        << ", limiter active: "
+        << (s.max_limiter_correction > 1e-10 ? "yes" : "NO") << std::endl;
+  }
 }

@@ -1006,6 +1006,17 @@ namespace impinge
                         "0.0728",
                         Patterns::Double(0.),
                         "sigma [N/m].");
+      prm.declare_entry(
+        "Surface tension treatment",
+        "implicit",
+        Patterns::Selection("implicit|semi-implicit"),
+        "implicit: the capillary stress of the new phase field, "
+        "fully coupled in Newton's Jacobian; semi-implicit: the "
+        "capillary stress T_n of the old phase field plus the "
+        "implicit surface viscosity dt T_n grad v (the discrete "
+        "surface Laplacian of the new velocity, Hysing 2006), which "
+        "removes the phi-to-velocity coupling from the linear "
+        "system and keeps steps near the capillary limit stable.");
       prm.declare_entry("Interface thickness",
                         "0",
                         Patterns::Double(0.),
@@ -1052,6 +1063,15 @@ namespace impinge
                         "u = 0), prescribed (<Mesh displacement>), harmonic "
                         "(extension of the boundary and solid displacement, "
                         "stiffened in small cells).");
+      prm.declare_entry("Phase field limiter",
+                        "false",
+                        Patterns::Bool(),
+                        "Clip phi to [0, 1] at the nodes after each step and "
+                        "add the clipped volume back in proportion to "
+                        "phi (1 - phi), so that phi stays bounded and the "
+                        "liquid volume is kept; the volume moved is written "
+                        "as phase_field_clipped (relative) to "
+                        "time_series.csv.");
       prm.declare_entry("Minimum mesh Jacobian",
                         "0.1",
                         Patterns::Double(0., 1.),
@@ -1079,11 +1099,13 @@ namespace impinge
     Fluid::parse_parameters(ParameterHandler &prm)
     {
       prm.enter_subsection("Fluid");
-      liquid_density             = prm.get_double("Liquid density");
-      liquid_viscosity           = prm.get_double("Liquid viscosity");
-      gas_density                = prm.get_double("Gas density");
-      gas_viscosity              = prm.get_double("Gas viscosity");
-      surface_tension            = prm.get_double("Surface tension");
+      liquid_density   = prm.get_double("Liquid density");
+      liquid_viscosity = prm.get_double("Liquid viscosity");
+      gas_density      = prm.get_double("Gas density");
+      gas_viscosity    = prm.get_double("Gas viscosity");
+      surface_tension  = prm.get_double("Surface tension");
+      semi_implicit_surface_tension =
+        prm.get("Surface tension treatment") == "semi-implicit";
       interface_thickness        = prm.get_double("Interface thickness");
       interface_thickness_factor = prm.get_double("Interface thickness factor");
       mobility                   = prm.get_double("Mobility");
@@ -1093,6 +1115,7 @@ namespace impinge
       backflow                   = prm.get_double("Backflow");
       mesh_motion                = prm.get("Mesh motion");
       minimum_mesh_jacobian      = prm.get_double("Minimum mesh Jacobian");
+      phase_field_limiter        = prm.get_bool("Phase field limiter");
       prm.enter_subsection("Mesh displacement");
       mesh_displacement.parse_parameters(prm);
       prm.leave_subsection();

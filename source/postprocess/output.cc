@@ -160,9 +160,56 @@ namespace impinge
     double measure = 0., max_vr = -1e300, max_speed = 0.;
     double wall_p = -1e300, force = 0., wetted = 0.;
     double min_j = 1e300, interface_u = 0.;
+    // The contour phi = 1/2 on a grid of n x n split squares per cell, on
+    // the deformed configuration.
+    const unsigned int      n_sub = 4;
+    std::vector<Point<dim>> sub_points;
+    for (unsigned int j = 0; j <= n_sub; ++j)
+      for (unsigned int i = 0; i <= n_sub; ++i)
+        sub_points.emplace_back(double(i) / n_sub, double(j) / n_sub);
+    const Quadrature<dim>       sub_quadrature(sub_points);
+    FEValues<dim>               sub_fev(mapping,
+                          fe,
+                          sub_quadrature,
+                          update_values | update_quadrature_points);
+    std::vector<double>         sub_phi(sub_points.size());
+    std::vector<Tensor<1, dim>> sub_u(sub_points.size());
+    std::vector<Tensor<1, dim>> sub_x(sub_points.size());
+    FluidKernels::ContourPiece  contour;
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->is_locally_owned() && !Geometry::is_solid(cell))
         {
+          sub_fev.reinit(cell);
+          sub_fev[phase].get_function_values(current, sub_phi);
+          sub_fev[displacement].get_function_values(current, sub_u);
+          const double hi = *std::max_element(sub_phi.begin(), sub_phi.end());
+          // Cells wholly in the gas add nothing; the others add their
+          // part above 1/2 (all of it inside the liquid) and the level line.
+          if (hi > 0.5)
+            {
+              for (unsigned int k = 0; k < sub_points.size(); ++k)
+                sub_x[k] = sub_fev.quadrature_point(k) + sub_u[k];
+              for (unsigned int j = 0; j < n_sub; ++j)
+                for (unsigned int i = 0; i < n_sub; ++i)
+                  {
+                    const unsigned int a = j * (n_sub + 1) + i, b = a + 1,
+                                       c = a + n_sub + 1, d = c + 1;
+                    for (const auto &t :
+                         {std::array<unsigned int, 3>{{a, b, d}},
+                          std::array<unsigned int, 3>{{a, d, c}}})
+                      {
+                        const auto piece = FluidKernels::contour_in_triangle(
+                          {{sub_x[t[0]], sub_x[t[1]], sub_x[t[2]]}},
+                          {{sub_phi[t[0]], sub_phi[t[1]], sub_phi[t[2]]}},
+                          0.5);
+                        contour.length += piece.length;
+                        contour.area += piece.area;
+                        contour.length_x += piece.length_x;
+                        contour.area_x += piece.area_x;
+                      }
+                  }
+            }
+
           fev.reinit(cell);
           fev[velocity].get_function_values(current, v);
           fev[displacement].get_function_values(current, u);
@@ -238,14 +285,26 @@ namespace impinge
     const double ym        = Utilities::MPI::sum(y_moment, c);
     const double vym       = Utilities::MPI::sum(vy_moment, c);
     q.interface_measure    = Utilities::MPI::sum(measure, c);
-    q.wall_force           = Utilities::MPI::sum(force, c);
-    q.max_pressure         = Utilities::MPI::max(max_p, c);
-    q.min_pressure         = Utilities::MPI::min(min_p, c);
-    q.min_phi              = Utilities::MPI::min(min_phi, c);
-    q.max_phi              = Utilities::MPI::max(max_phi, c);
-    q.max_radial_velocity  = Utilities::MPI::max(max_vr, c);
-    q.max_fluid_speed      = Utilities::MPI::max(max_speed, c);
-    q.max_wall_pressure    = Utilities::MPI::max(wall_p, c);
+    {
+      const double local[4] = {contour.length,
+                               contour.area,
+                               contour.length_x,
+                               contour.area_x};
+      double       global[4];
+      Utilities::MPI::sum(ArrayView<const double>(local, 4),
+                          c,
+                          ArrayView<double>(global, 4));
+      q.contour_length = axi ? 2. * numbers::PI * global[2] : global[0];
+      q.contour_volume = axi ? 2. * numbers::PI * global[3] : global[1];
+    }
+    q.wall_force          = Utilities::MPI::sum(force, c);
+    q.max_pressure        = Utilities::MPI::max(max_p, c);
+    q.min_pressure        = Utilities::MPI::min(min_p, c);
+    q.min_phi             = Utilities::MPI::min(min_phi, c);
+    q.max_phi             = Utilities::MPI::max(max_phi, c);
+    q.max_radial_velocity = Utilities::MPI::max(max_vr, c);
+    q.max_fluid_speed     = Utilities::MPI::max(max_speed, c);
+    q.max_wall_pressure   = Utilities::MPI::max(wall_p, c);
     if (q.max_wall_pressure < -1e299)
       q.max_wall_pressure = 0.;
     q.wetted_radius              = Utilities::MPI::max(wetted, c);
@@ -255,14 +314,13 @@ namespace impinge
       {
         q.centroid_y       = ym / q.liquid_volume;
         q.phase_velocity_y = vym / q.liquid_volume;
-        // Perimeter (area) of the circle (sphere) of the same area (volume)
-        // over the measured one.
-        const double V = q.liquid_volume;
+        // Perimeter (area) of the circle (sphere) of the area (volume)
+        // inside the contour phi = 1/2 over the contour's length (area).
+        const double V = q.contour_volume;
         const double equal =
           axi ? std::pow(numbers::PI, 1. / 3.) * std::pow(6. * V, 2. / 3.) :
                 2. * std::sqrt(numbers::PI * V);
-        q.circularity =
-          q.interface_measure > 0. ? equal / q.interface_measure : 0.;
+        q.circularity = q.contour_length > 0. ? equal / q.contour_length : 0.;
       }
   }
 
@@ -307,7 +365,7 @@ namespace impinge
              "max_sigma_zz,max_interface_displacement,min_mesh_jacobian,"
              "interface_force_x,interface_force_y,fluid_traction_x,"
              "fluid_traction_y,support_force_y,interface_work,fluid_force_x,"
-             "fluid_force_y\n";
+             "fluid_force_y,phase_field_clipped\n";
       }
     MPI_Barrier(mpi_communicator);
 
@@ -490,7 +548,8 @@ namespace impinge
       << ',' << sci(q.loads.support[1], 8) << ','
       << sci(stats.interface_work, 10) << ','
       << sci(q.loads.on_boundaries[0] + q.loads.from_fluid[0], 10) << ','
-      << sci(q.loads.on_boundaries[1] + q.loads.from_fluid[1], 10) << '\n';
+      << sci(q.loads.on_boundaries[1] + q.loads.from_fluid[1], 10) << ','
+      << sci(stats.limiter_correction, 4) << '\n';
     time_series->flush();
   }
 
@@ -683,6 +742,8 @@ namespace impinge
       pcout << "\n  liquid volume drift " << s.max_volume_drift << ", phi in ["
             << s.min_phi << ", " << s.max_phi << "], max wall pressure "
             << s.max_wall_pressure << " Pa";
+    if (has_fluid && prm.fluid.phase_field_limiter)
+      pcout << ", largest limiter correction " << s.max_limiter_correction;
     pcout << std::endl;
 
     // One machine-readable line for contrib/benchmark_substrate.sh.
@@ -710,6 +771,9 @@ namespace impinge
         Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
       return;
 
+    const std::filesystem::path summary_path(prm.output.summary_file);
+    if (summary_path.has_parent_path())
+      std::filesystem::create_directories(summary_path.parent_path());
     std::ofstream out(prm.output.summary_file);
     const auto   &m = s.last.mean_cauchy_stress;
     out << "impinge run summary\n"
@@ -770,8 +834,11 @@ namespace impinge
             << "max relative liquid volume drift: "
             << sci(s.max_volume_drift, 2) << '\n'
             << "phi range over the run: " << sci(s.min_phi, 2) << ' '
-            << sci(s.max_phi, 2) << '\n'
-            << "max wall pressure [Pa]: " << sci(s.max_wall_pressure, 4)
+            << sci(s.max_phi, 2) << '\n';
+        if (prm.fluid.phase_field_limiter)
+          out << "largest phase-field limiter correction (relative volume): "
+              << sci(s.max_limiter_correction, 2) << '\n';
+        out << "max wall pressure [Pa]: " << sci(s.max_wall_pressure, 4)
             << " at t* " << sci(prm.t_star(s.time_of_max_wall_pressure), 3)
             << '\n'
             << "final wall force [N]: " << sci(s.last.wall_force, 4) << '\n'

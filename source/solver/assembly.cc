@@ -45,10 +45,11 @@ namespace impinge
     struct FluidContext
     {
       double       rho_l, rho_g, mu_l, mu_g;
-      double       sigma;   ///< surface tension [N/m]
-      double       epsilon; ///< interface thickness [m]
-      double       gamma;   ///< regularisation velocity [m/s]
-      double       delta;   ///< regularisation of |grad phi| [1/m]
+      double       sigma;         ///< surface tension [N/m]
+      bool         semi_implicit; ///< capillary stress of phi_n + dt L T_n
+      double       epsilon;       ///< interface thickness [m]
+      double       gamma;         ///< regularisation velocity [m/s]
+      double       delta;         ///< regularisation of |grad phi| [1/m]
       bool         supg;
       double       grad_div; ///< [-]
       double       backflow; ///< [-]
@@ -273,7 +274,14 @@ namespace impinge
           const Tensor<1, dim, Number> grad_x_phi =
             spatial_gradient(g.Finv, now.grad_phi);
           Tensor<2, 3, Number> stress = newtonian_stress(L, now.p, mu);
-          stress += capillary_stress(grad_x_phi, fc.sigma, fc.delta, cs);
+          if (fc.semi_implicit)
+            stress += semi_implicit_capillary_stress(
+              capillary_stress(
+                spatial_gradient(g.Finv, was.grad_phi), fc.sigma, fc.delta, cs),
+              L,
+              dt);
+          else
+            stress += capillary_stress(grad_x_phi, fc.sigma, fc.delta, cs);
 
           // Strong momentum residual for SUPG. The viscous term uses the
           // reference Hessians (exact on a fixed mesh) and the axisymmetric
@@ -692,6 +700,7 @@ namespace impinge
       c.mu_l            = f.liquid_viscosity;
       c.mu_g            = f.gas_viscosity;
       c.sigma           = f.surface_tension;
+      c.semi_implicit   = f.semi_implicit_surface_tension;
       c.epsilon         = epsilon;
       c.gamma           = gamma;
       c.delta           = 1e-3 / epsilon;

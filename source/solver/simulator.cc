@@ -667,6 +667,13 @@ namespace impinge
         stats.time_of_peak_absorbed_power = current_time + 0.5 * dt;
       }
 
+    if (has_fluid && prm.fluid.phase_field_limiter)
+      {
+        stats.limiter_correction = limit_phase_field();
+        stats.max_limiter_correction =
+          std::max(stats.max_limiter_correction, stats.limiter_correction);
+      }
+
     if (stats.steps == 0)
       stats.first_step_residuals = residuals;
     current_time = t_new;

@@ -124,6 +124,9 @@ namespace impinge
       double gas_density      = 1.225;    ///< rho_g [kg/m^3]
       double gas_viscosity    = 1.79e-5;  ///< mu_g [Pa s]
       double surface_tension  = 0.0728;   ///< sigma [N/m]
+      /** Capillary stress of phi_{n+1} (implicit), or of phi_n plus the
+       * implicit surface viscosity dt T_n grad v (semi-implicit). */
+      bool semi_implicit_surface_tension = false;
       /** epsilon of the phi profile 1/(1 + exp(d/epsilon)) [m]; 0: the
        * factor below times the finest cell edge. */
       double interface_thickness        = 0.;
@@ -145,6 +148,9 @@ namespace impinge
        * every time: only the phase field is solved (advection tests). */
       bool   prescribed_velocity = false;
       double inflow_phase_field  = 0.; ///< phi entering open/inflow faces [-]
+      /** Clip phi to [0, 1] after each step and give the clipped volume back
+       * in the interface band (solver/phase_field_limiter.cc). */
+      bool phase_field_limiter = false;
 
       double
       density(double phi) const;

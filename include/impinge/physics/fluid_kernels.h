@@ -5,6 +5,7 @@
 
 #include <impinge/core/types.h>
 
+#include <array>
 #include <cmath>
 #include <type_traits>
 
@@ -128,6 +129,30 @@ namespace impinge
     }
 
     /**
+     * Semi-implicit capillary stress T_n + dt L T_n (Hysing 2006), with the
+     * capillary stress T_n = sigma |grad phi_n| P_n of the old phase field
+     * and the velocity gradient L of the new step. Since T_n is sigma |g|
+     * times the tangential projector, L T_n : grad psi = sigma |g|
+     * (L P) : (grad psi P): the surface Laplacian of the velocity, the
+     * implicit part of the interface's motion over the step. It damps the
+     * capillary waves that make explicit surface tension unstable above the
+     * capillary time step, vanishes at rest (the static balance is that of
+     * T_n) and leaves the momentum rows independent of phi_{n+1}.
+     */
+    template <typename NT, typename NL>
+    Tensor<2, 3, Promote<NT, NL>>
+    semi_implicit_capillary_stress(const Tensor<2, 3, NT> &T_old,
+                                   const Tensor<2, 3, NL> &L,
+                                   const double            dt)
+    {
+      Tensor<2, 3, Promote<NT, NL>> S = product(L, T_old);
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          S[i][j] = T_old[i][j] + dt * S[i][j];
+      return S;
+    }
+
+    /**
      * SUPG parameter of the momentum equation, tau = ((2 rho / dt)^2 +
      * (2 rho |a| / h)^2 + (4 mu / h^2)^2)^{-1/2} [m^3 s / kg], h the element
      * length divided by the velocity degree.
@@ -188,6 +213,68 @@ namespace impinge
                   const Tensor<1, dim> &n)
     {
       return p * n - mu * ((grad_v + transpose(grad_v)) * n);
+    }
+
+    /**
+     * The part of a triangle on which a linear field exceeds a level: what
+     * the sharp-interface measures of a diffuse phase field (the contour
+     * phi = 1/2, its length and the area it encloses) are assembled from.
+     * The integral of phi itself overestimates the enclosed area by
+     * O(epsilon^2 / R) and int |grad phi| is biased by the discrete profile,
+     * so a benchmark such as Hysing's circularity is taken from the contour.
+     * The first moments in x give the axisymmetric surface and volume by
+     * Pappus' theorem.
+     */
+    struct ContourPiece
+    {
+      double length   = 0.; ///< length of the level line in the triangle
+      double area     = 0.; ///< area where the field exceeds the level
+      double length_x = 0.; ///< int x dl over the level line
+      double area_x   = 0.; ///< int x dA over that area
+    };
+
+    /** ContourPiece of the triangle @p x with vertex values @p f (linear
+     * interpolation) and level @p level. */
+    inline ContourPiece
+    contour_in_triangle(const std::array<Tensor<1, dim>, 3> &x,
+                        const std::array<double, 3>         &f,
+                        const double                         level)
+    {
+      // Clip the triangle against f > level (Sutherland-Hodgman).
+      std::array<Tensor<1, dim>, 4> poly;
+      std::array<Tensor<1, dim>, 2> cut;
+      unsigned int                  n = 0, m = 0;
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          const unsigned int j  = (i + 1) % 3;
+          const double       fi = f[i] - level, fj = f[j] - level;
+          if (fi > 0.)
+            poly[n++] = x[i];
+          if ((fi > 0.) != (fj > 0.))
+            {
+              const double         s = fi / (fi - fj);
+              const Tensor<1, dim> c = x[i] + s * (x[j] - x[i]);
+              poly[n++]              = c;
+              if (m < 2)
+                cut[m++] = c;
+            }
+        }
+      ContourPiece piece;
+      if (m == 2)
+        {
+          piece.length   = (cut[1] - cut[0]).norm();
+          piece.length_x = piece.length * 0.5 * (cut[0][0] + cut[1][0]);
+        }
+      // Shoelace formulas for the area and its first moment in x.
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          const Tensor<1, dim> &a = poly[i];
+          const Tensor<1, dim> &b = poly[(i + 1) % n];
+          const double          c = a[0] * b[1] - b[0] * a[1];
+          piece.area += 0.5 * c;
+          piece.area_x += c * (a[0] + b[0]) / 6.;
+        }
+      return piece;
     }
   } // namespace FluidKernels
 } // namespace impinge

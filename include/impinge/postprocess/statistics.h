@@ -58,7 +58,14 @@ namespace impinge
     double phase_velocity_y = 0.;      ///< int phi v_y / int phi [m/s]
     /** int |grad phi| dx: the interface length (planar) or area. */
     double interface_measure = 0.;
-    double circularity = 0.; ///< perimeter of the equal-area circle / length
+    /** Length (planar) or area (axisymmetric, the surface of revolution)
+     * of the contour phi = 1/2 [m or m^2]. */
+    double contour_length = 0.;
+    /** Area (planar) or volume (axisymmetric) inside that contour. */
+    double contour_volume = 0.;
+    /** Perimeter of the circle (sphere) of the contour's area (volume) over
+     * the contour's length (area) [-]. */
+    double circularity = 0.;
     /** Largest |u| on the fluid-solid interface [m]. */
     double max_interface_displacement = 0.;
     /** Smallest det F of the mesh motion at the fluid's quadrature points. */
@@ -95,8 +102,11 @@ namespace impinge
     /** Residual norms of the Newton iterations of the first step. */
     std::vector<double> first_step_residuals;
 
-    double initial_liquid_volume     = 0.;    ///< [m^3]
-    double max_volume_drift          = 0.;    ///< max |V - V_0| / V_0 [-]
+    double initial_liquid_volume = 0.; ///< [m^3]
+    double max_volume_drift      = 0.; ///< max |V - V_0| / V_0 [-]
+    /** Volume moved by the phase-field limiter in the last step and the
+     * largest over the run, relative to the liquid volume [-]. */
+    double limiter_correction = 0., max_limiter_correction = 0.;
     double min_phi                   = 1e300; ///< over the run
     double max_phi                   = -1e300;
     double max_wall_pressure         = 0.; ///< over the run [Pa]

@@ -159,6 +159,22 @@ namespace impinge
     double
     fluid_time_step(double dt_current);
 
+    /**
+     * The bound-preserving correction of the phase field after a step
+     * (<Fluid/Phase field limiter>): phi is clipped to [0, 1] at the nodes
+     * and the volume this removes or adds is returned in proportion to
+     * phi (1 - phi), which leaves the bulk phases untouched and keeps the
+     * corrected values inside [0, 1]. Returns the volume moved relative to
+     * the liquid volume.
+     */
+    double
+    limit_phase_field();
+
+    /** int phi J (2 pi r in axisymmetric) over the fluid cells for the
+     * ghosted vector @p state [m^2 or m^3]. */
+    double
+    phase_volume(const BlockVector &state) const;
+
     // --- assembly (assembly.cc)
     /** Assemble -R(x) into system_rhs and, if requested, J = dR/dx into
      * system_matrix, for the step t_old -> t_old + dt. Returns |R|. */
