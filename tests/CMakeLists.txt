@@ -33,3 +33,10 @@ foreach(_file ${_bad_inputs})
             $<TARGET_FILE:impinge> ${_file}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+
+# The rising bubble runs Hysing's case to t = 3 (600 steps on 2 ranks, about
+# 7 minutes on two cores): longer than the harness's default limit.
+if(TEST tests/rising_bubble.mpirun=2.release)
+  set_tests_properties(tests/rising_bubble.mpirun=2.release PROPERTIES
+    TIMEOUT 2400)
+endif()
