@@ -28,6 +28,7 @@
 #include <impinge/solver/simulator.h>
 
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "tests.h"
@@ -38,7 +39,10 @@ using namespace impinge;
 namespace
 {
   std::string
-  input(const bool axisymmetric, const std::string &coupling)
+  input(const bool         axisymmetric,
+        const std::string &coupling,
+        const double       dt       = 1.,
+        const double       end_time = 4.)
   {
     std::ostringstream s;
     s << "subsection Geometry\n"
@@ -56,7 +60,8 @@ namespace
       << "  set Gas density = 1\n  set Gas viscosity = 0.01\n"
       << "  set Surface tension = 0\n  set Mesh motion = harmonic\nend\n"
       << "subsection Time stepping\n  set Scheme = theta\n  set Theta = 1\n"
-      << "  set Time step = 1\n  set CFL number = 0\n  set End time = 4\nend\n"
+      << "  set Time step = " << dt << "\n  set CFL number = 0\n"
+      << "  set End time = " << end_time << "\nend\n"
       << "subsection Mesh refinement\n"
       << "  set Initial global refinements = 1\n  set Maximum level = 1\nend\n"
       << "subsection Linear solver\n  set Method = direct\nend\n"
@@ -154,6 +159,39 @@ main(int argc, char **argv)
           << check(q.max_fluid_speed < 1e-9) << '\n'
           << "  volume conserved to 1e-10: "
           << check(sim.statistics().max_volume_drift < 1e-10) << '\n';
+
+      // Partitioned: the same steps by fluid-solid iterations reach the
+      // monolithic state, at rest and, over the first steps of the sudden
+      // loading (dt = 1e-4 s, a tenth of the solid's wave transit), in the
+      // transient.
+      for (const double dt : {1., 1e-4})
+        {
+          const double end = dt == 1. ? 4. : 5e-4;
+          const auto   run = [&](const std::string &coupling) {
+            Parameters::All  p;
+            ParameterHandler h;
+            p.read_from_string(input(axi, coupling, dt, end), h);
+            auto s = std::make_unique<Simulator>(p, MPI_COMM_WORLD);
+            s->run();
+            return std::make_pair(s->statistics().last,
+                                  s->statistics().coupling_iterations);
+          };
+          const auto [mono, none]       = run("two-way");
+          const auto [part, iterations] = run("partitioned");
+          const double ref              = mono.max_interface_displacement;
+          out << "  partitioned, dt = " << dt
+              << ": interface displacement / monolithic " << std::fixed
+              << std::setprecision(6) << part.max_interface_displacement / ref
+              << std::defaultfloat << std::setprecision(3) << ", within 1e-6: "
+              << check(std::abs(part.max_interface_displacement - ref) <
+                         1e-6 * ref &&
+                       none == 0 && iterations > 0)
+              << ", interface load within 1e-6: "
+              << check(
+                   std::abs(part.loads.on_solid[1] - mono.loads.on_solid[1]) <
+                   1e-6 * std::abs(mono.loads.on_solid[1]))
+              << '\n';
+        }
 
       // One-way: the two phases of run_one_way, kept to look at the solid.
       Parameters::All  one_way;

@@ -239,6 +239,23 @@ main(int argc, char **argv)
     out << "von Mises of shear 1: " << von_mises(s) << std::endl;
   }
 
+  // The material gradient from the spatial one (Eulerian output): a
+  // homogeneous deformation u = H X seen on the moved mesh has
+  // grad_x u = H (I + H)^{-1}.
+  {
+    Tensor<2, dim> H;
+    H[0][0]          = 0.12;
+    H[0][1]          = -0.31;
+    H[1][0]          = 0.07;
+    H[1][1]          = -0.22;
+    Tensor<2, dim> F = H;
+    for (unsigned int i = 0; i < dim; ++i)
+      F[i][i] += 1.;
+    const Tensor<2, dim> spatial = H * invert(F);
+    const double err = (material_gradient(spatial) - H).norm() / H.norm();
+    report("material gradient from the spatial gradient", err, 1e-14);
+  }
+
   // Dashpot power -rho (c_P v_n^2 + c_S v_t^2).
   {
     Tensor<1, dim> v, n;

@@ -304,7 +304,8 @@ namespace impinge
                         "drop).");
       prm.declare_entry("Coupling",
                         "two-way",
-                        Patterns::Selection("two-way|one-way|rigid"),
+                        Patterns::Selection(
+                          "two-way|partitioned|one-way|rigid"),
                         "With fluid and solid cells: two-way solves fluid, "
                         "mesh motion and solid in one Newton system; rigid "
                         "holds the solid at rest (v = u = 0 on its DoFs), a "
@@ -313,7 +314,10 @@ namespace impinge
                         "fixed wall) into <Output/Directory>/fluid, writing "
                         "the wall traction history, then the solid alone "
                         "driven by it on its surface into "
-                        "<Output/Directory>/solid (doc/coupling.md).");
+                        "<Output/Directory>/solid; partitioned solves the "
+                        "two-way problem by fixed-point iterations between "
+                        "fluid and solid with Aitken relaxation "
+                        "(<Partitioned coupling>, doc/coupling.md).");
       prm.leave_subsection();
     }
 
@@ -337,6 +341,48 @@ namespace impinge
         input_error("Physics/Reference velocity", "must be positive.");
       if (reference_pressure <= 0.)
         input_error("Physics/Reference pressure", "must be positive.");
+    }
+
+
+    // ------------------------------------------------- PartitionedCoupling
+    void
+    PartitionedCoupling::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Partitioned coupling");
+      prm.declare_entry("Maximum iterations",
+                        "50",
+                        Patterns::Integer(1),
+                        "Fluid-solid iterations per time step of <Physics/"
+                        "Coupling> = partitioned; a step that needs more is "
+                        "retried with half the step size.");
+      prm.declare_entry("Initial relaxation",
+                        "0.5",
+                        Patterns::Double(),
+                        "Relaxation factor of the interface state in the "
+                        "first iteration of a step [-]; Aitken's rule sets "
+                        "the later ones. Must lie in (0, 1].");
+      prm.declare_entry("Tolerance",
+                        "1e-8",
+                        Patterns::Double(0.),
+                        "Converged when the interface state (u, v at the "
+                        "interface DoFs) changes by less than this in one "
+                        "iteration, relative to its change over the step "
+                        "[-], or when the residual of the monolithic system "
+                        "meets the <Newton> tolerances.");
+      prm.leave_subsection();
+    }
+
+    void
+    PartitionedCoupling::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Partitioned coupling");
+      max_iterations     = prm.get_integer("Maximum iterations");
+      initial_relaxation = prm.get_double("Initial relaxation");
+      tolerance          = prm.get_double("Tolerance");
+      prm.leave_subsection();
+      if (!(initial_relaxation > 0. && initial_relaxation <= 1.))
+        input_error("Partitioned coupling/Initial relaxation",
+                    "must lie in (0, 1].");
     }
 
 
@@ -528,6 +574,12 @@ namespace impinge
                         "mesh has fluid cells: ILU(0) (robust for the "
                         "mass-dominated, convective fluid block at Courant "
                         "numbers near 1) or ML AMG.");
+      prm.declare_entry("Direct fallback",
+                        "false",
+                        Patterns::Bool(),
+                        "When the Krylov method reaches <Maximum iterations>, "
+                        "solve that Newton step again with <Direct solver>. "
+                        "The run summary counts these solves.");
       prm.leave_subsection();
     }
 
@@ -543,6 +595,7 @@ namespace impinge
       amg_threshold                 = prm.get_double("AMG threshold");
       amg_smoother_sweeps           = prm.get_integer("AMG smoother sweeps");
       fluid_velocity_preconditioner = prm.get("Fluid velocity preconditioner");
+      direct_fallback               = prm.get_bool("Direct fallback");
       prm.leave_subsection();
     }
 
@@ -1165,6 +1218,14 @@ namespace impinge
                         "true",
                         Patterns::Bool(),
                         "One progress line per step on screen.");
+      prm.declare_entry("Deformed mesh",
+                        "true",
+                        Patterns::Bool(),
+                        "Write the VTU on the deformed configuration "
+                        "x = X + u (an Eulerian mapping: the geometry moves "
+                        "with the mesh and the solid, stresses and vorticity "
+                        "come from spatial gradients), or on the reference "
+                        "mesh with the displacement as a field.");
       prm.declare_entry("Profile times",
                         "",
                         Patterns::List(Patterns::Double()),
@@ -1220,6 +1281,7 @@ namespace impinge
       summary_file  = prm.get("Summary file");
       wall_traction = prm.get_bool("Wall traction");
       progress      = prm.get_bool("Progress");
+      deformed_mesh = prm.get_bool("Deformed mesh");
       profile_times = Utilities::string_to_double(
         Utilities::split_string_list(prm.get("Profile times"), ','));
       profile_height = prm.get_double("Profile height");
@@ -1261,6 +1323,7 @@ namespace impinge
       Solid::declare_parameters(prm);
       Fluid::declare_parameters(prm);
       Physics::declare_parameters(prm);
+      PartitionedCoupling::declare_parameters(prm);
       TimeStepping::declare_parameters(prm);
       Newton::declare_parameters(prm);
       LinearSolver::declare_parameters(prm);
@@ -1278,6 +1341,7 @@ namespace impinge
       solid.parse_parameters(prm);
       fluid.parse_parameters(prm);
       physics.parse_parameters(prm);
+      partitioned.parse_parameters(prm);
       time_stepping.parse_parameters(prm);
       newton.parse_parameters(prm);
       linear_solver.parse_parameters(prm);
@@ -1319,7 +1383,7 @@ namespace impinge
       if (fluid.prescribed_velocity && fluid.mesh_motion != "none")
         input_error("Fluid/Prescribed velocity",
                     "needs <Fluid/Mesh motion> = none.");
-      if (linear_solver.method == "direct" &&
+      if ((linear_solver.method == "direct" || linear_solver.direct_fallback) &&
           linear_solver.direct_solver == "umfpack" &&
           Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
         input_error("Linear solver/Direct solver",

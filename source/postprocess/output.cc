@@ -10,6 +10,7 @@
 #include <impinge/geometry/mesh.h>
 #include <impinge/physics/fluid_kernels.h>
 #include <impinge/physics/solid_kernels.h>
+#include <impinge/postprocess/displacement_mapping.h>
 #include <impinge/postprocess/stress_postprocessor.h>
 #include <impinge/solver/block_preconditioner.h>
 #include <impinge/solver/simulator.h>
@@ -568,7 +569,14 @@ namespace impinge
     interpretation.push_back(DataComponentInterpretation::component_is_scalar);
     interpretation.push_back(DataComponentInterpretation::component_is_scalar);
 
-    StressPostprocessor stress(prm);
+    // The deformed configuration through x = X + u, or the reference mesh.
+    std::unique_ptr<DisplacementMapping> moved;
+    if (prm.output.deformed_mesh)
+      moved = std::make_unique<DisplacementMapping>(
+        dofs, current, prm.finite_elements.displacement_degree);
+    const Mapping<dim> &output_mapping = moved ? moved->mapping() : mapping;
+
+    StressPostprocessor stress(prm, prm.output.deformed_mesh);
     DataOut<dim>        data_out;
     data_out.attach_dof_handler(dofs);
     data_out.add_data_vector(current,
@@ -590,7 +598,10 @@ namespace impinge
         }
     data_out.add_data_vector(material, "material_id");
     data_out.add_data_vector(partition, "partition");
-    data_out.build_patches(mapping, fe.degree);
+    data_out.build_patches(output_mapping,
+                           fe.degree,
+                           moved ? DataOut<dim>::curved_inner_cells :
+                                   DataOut<dim>::curved_boundary);
 
     const std::string pvtu =
       data_out.write_vtu_with_pvtu_record(prm.output.directory + "/",
@@ -702,11 +713,14 @@ namespace impinge
                         std::max(0., prm.time_stepping.end_time - current_time);
     pcout << "step " << std::setw(5) << step_number << "  t* " << std::setw(10)
           << std::setprecision(4) << prm.t_star(current_time) << "  dt "
-          << sci(current_dt, 2) << "  newton " << newton_iterations
-          << "  linear " << std::setw(4) << linear_iterations << "  dofs "
-          << dofs.n_dofs() << "  wall " << std::fixed << std::setprecision(2)
-          << wall_seconds << " s  left " << std::setprecision(0) << left << " s"
-          << std::defaultfloat << std::setprecision(6) << std::endl;
+          << sci(current_dt, 2);
+    if (coupling_iterations > 0)
+      pcout << "  coupling " << coupling_iterations;
+    pcout << "  newton " << newton_iterations << "  linear " << std::setw(4)
+          << linear_iterations << "  dofs " << dofs.n_dofs() << "  wall "
+          << std::fixed << std::setprecision(2) << wall_seconds << " s  left "
+          << std::setprecision(0) << left << " s" << std::defaultfloat
+          << std::setprecision(6) << std::endl;
   }
 
   void
@@ -727,6 +741,13 @@ namespace impinge
           << " linear iterations, peak memory " << std::fixed
           << std::setprecision(1) << mem << " MB per rank" << std::defaultfloat
           << std::setprecision(6);
+    if (s.direct_fallbacks > 0)
+      pcout << "\n  " << s.direct_fallbacks
+            << " Newton steps solved by the direct fallback";
+    if (s.coupling_iterations > 0)
+      pcout << "\n  partitioned coupling: " << s.coupling_iterations
+            << " fluid-solid iterations (max " << s.max_coupling_per_step
+            << " per step)";
     if (has_solid && !has_fluid)
       pcout << "\n  solid energy " << E1 << " J, relative energy balance error "
             << energy_error << ", max von Mises " << s.max_von_mises << " Pa";
@@ -755,9 +776,9 @@ namespace impinge
       };
       pcout << "benchmark: dofs " << dofs.n_dofs() << " cells "
             << triangulation.n_global_active_cells() << " steps " << s.steps
-            << " newton " << s.newton_iterations << " linear "
-            << s.linear_iterations << " setup_s " << get("setup")
-            << " assembly_s "
+            << " coupling " << s.coupling_iterations << " newton "
+            << s.newton_iterations << " linear " << s.linear_iterations
+            << " setup_s " << get("setup") << " assembly_s "
             << get("assembly (Jacobian)") + get("assembly (residual)")
             << " preconditioner_s " << get("preconditioner setup")
             << " solve_s " << get("linear solve") << " refinement_s "

@@ -5,8 +5,10 @@ namespace impinge
 {
   using namespace dealii;
 
-  StressPostprocessor::StressPostprocessor(const Parameters::All &parameters)
+  StressPostprocessor::StressPostprocessor(const Parameters::All &parameters,
+                                           const bool spatial_gradients)
     : prm(parameters)
+    , spatial(spatial_gradients)
   {}
 
   void
@@ -22,8 +24,13 @@ namespace impinge
         Tensor<2, dim> grad_u;
         for (unsigned int i = 0; i < dim; ++i)
           grad_u[i] = inputs.solution_gradients[q][Layout::displacement + i];
-        const double r   = inputs.evaluation_points[q][0];
         const double u_r = inputs.solution_values[q][Layout::displacement];
+        double       r   = inputs.evaluation_points[q][0];
+        if (spatial)
+          {
+            grad_u = material_gradient(grad_u);
+            r -= u_r;
+          }
         Tensor<2, 3> H;
         if (prm.geometry.coordinate_system == CoordinateSystem::axisymmetric &&
             r < r_tol)

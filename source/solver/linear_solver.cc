@@ -331,6 +331,64 @@ namespace impinge
     monolithic_matrix.compress(VectorOperation::insert);
   }
 
+  void
+  Simulator::solve_direct(BlockVector &update)
+  {
+    const auto &ls = prm.linear_solver;
+    copy_to_monolithic();
+    TrilinosWrappers::MPI::Vector b(locally_owned, mpi_communicator),
+      x(locally_owned, mpi_communicator);
+    for (unsigned int blk = 0; blk < Layout::n_blocks; ++blk)
+      for (const auto i : owned_partitioning[blk])
+        b[direct_solver_row(blk, i)] = system_rhs.block(blk)[i];
+    b.compress(VectorOperation::insert);
+
+    if (ls.direct_solver == "umfpack")
+      {
+        // One rank (checked when the parameters are read).
+        DynamicSparsityPattern dsp(dofs.n_dofs(), dofs.n_dofs());
+        for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
+          for (auto it = monolithic_matrix.begin(r);
+               it != monolithic_matrix.end(r);
+               ++it)
+            dsp.add(r, it->column());
+        SparsityPattern sp;
+        sp.copy_from(dsp);
+        SparseMatrix<double> A(sp);
+        for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
+          for (auto it = monolithic_matrix.begin(r);
+               it != monolithic_matrix.end(r);
+               ++it)
+            A.set(r, it->column(), it->value());
+        Vector<double> bb(dofs.n_dofs()), xx(dofs.n_dofs());
+        for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
+          bb[r] = b[r];
+        SparseDirectUMFPACK umfpack;
+        umfpack.initialize(A);
+        umfpack.vmult(xx, bb);
+        for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
+          x[r] = xx[r];
+        x.compress(VectorOperation::insert);
+      }
+    else
+      {
+        SolverControl                                  control(1, 0);
+        TrilinosWrappers::SolverDirect::AdditionalData data(
+          false, ls.direct_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu");
+        TrilinosWrappers::SolverDirect solver(control, data);
+        solver.solve(monolithic_matrix, x, b);
+      }
+
+    types::global_dof_index offset = 0;
+    for (unsigned int blk = 0; blk < Layout::n_blocks; ++blk)
+      {
+        for (const auto i : owned_partitioning[blk])
+          update.block(blk)[i] = x[i + offset];
+        offset += owned_partitioning[blk].size();
+      }
+    update.compress(VectorOperation::insert);
+  }
+
   unsigned int
   Simulator::solve_linear_system(const double dt, BlockVector &update)
   {
@@ -339,59 +397,7 @@ namespace impinge
 
     if (ls.method == "direct")
       {
-        copy_to_monolithic();
-        TrilinosWrappers::MPI::Vector b(locally_owned, mpi_communicator),
-          x(locally_owned, mpi_communicator);
-        for (unsigned int blk = 0; blk < Layout::n_blocks; ++blk)
-          for (const auto i : owned_partitioning[blk])
-            b[direct_solver_row(blk, i)] = system_rhs.block(blk)[i];
-        b.compress(VectorOperation::insert);
-
-        if (ls.direct_solver == "umfpack")
-          {
-            // One rank (checked when the parameters are read).
-            DynamicSparsityPattern dsp(dofs.n_dofs(), dofs.n_dofs());
-            for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
-              for (auto it = monolithic_matrix.begin(r);
-                   it != monolithic_matrix.end(r);
-                   ++it)
-                dsp.add(r, it->column());
-            SparsityPattern sp;
-            sp.copy_from(dsp);
-            SparseMatrix<double> A(sp);
-            for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
-              for (auto it = monolithic_matrix.begin(r);
-                   it != monolithic_matrix.end(r);
-                   ++it)
-                A.set(r, it->column(), it->value());
-            Vector<double> bb(dofs.n_dofs()), xx(dofs.n_dofs());
-            for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
-              bb[r] = b[r];
-            SparseDirectUMFPACK umfpack;
-            umfpack.initialize(A);
-            umfpack.vmult(xx, bb);
-            for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
-              x[r] = xx[r];
-            x.compress(VectorOperation::insert);
-          }
-        else
-          {
-            SolverControl                                  control(1, 0);
-            TrilinosWrappers::SolverDirect::AdditionalData data(
-              false,
-              ls.direct_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu");
-            TrilinosWrappers::SolverDirect solver(control, data);
-            solver.solve(monolithic_matrix, x, b);
-          }
-
-        types::global_dof_index offset = 0;
-        for (unsigned int blk = 0; blk < Layout::n_blocks; ++blk)
-          {
-            for (const auto i : owned_partitioning[blk])
-              update.block(blk)[i] = x[i + offset];
-            offset += owned_partitioning[blk].size();
-          }
-        update.compress(VectorOperation::insert);
+        solve_direct(update);
         return 0;
       }
 
@@ -458,7 +464,17 @@ namespace impinge
       {
         pcout << "  warning: the linear solver stopped after " << e.last_step
               << " iterations at residual " << e.last_residual
-              << " (<Linear solver/Maximum iterations>)" << std::endl;
+              << " (<Linear solver/Maximum iterations>)";
+        if (ls.direct_fallback)
+          {
+            pcout << "; solving this Newton step with the direct solver"
+                  << std::endl;
+            ++stats.direct_fallbacks;
+            update = 0.;
+            solve_direct(update);
+          }
+        else
+          pcout << std::endl;
       }
     return control.last_step();
   }

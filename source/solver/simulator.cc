@@ -564,78 +564,20 @@ namespace impinge
     make_constraints(t_new, current_time);
     current = old;
 
-    newton_iterations = 0;
-    linear_iterations = 0;
+    newton_iterations   = 0;
+    linear_iterations   = 0;
+    coupling_iterations = 0;
     std::vector<double> residuals;
 
-    double      first_update_norm = 0.;
-    BlockVector update(owned_partitioning, mpi_communicator);
-    BlockVector trial(owned_partitioning, mpi_communicator);
-
-    double residual = assemble(false, dt);
-    // The relative tolerance refers to the largest initial residual of the
-    // run, so that a step that starts almost in equilibrium (a wave that has
-    // left, a load that has stopped) does not chase round-off.
-    reference_residual            = std::max(reference_residual, residual);
-    const double initial_residual = reference_residual;
-    residuals.push_back(residual);
-    const auto &np = prm.newton;
-    // At least one update: it carries the new boundary values, which the
-    // residual of the guess does not see (constrained rows are zero).
-    bool converged = false;
-
-    while (!converged && newton_iterations < np.max_iterations)
-      {
-        const bool                       first = newton_iterations == 0;
-        const AffineConstraints<double> &update_constraints =
-          first ? increment_constraints : newton_constraints;
-        assemble(true, dt, &update_constraints);
-        update = 0.;
-        linear_iterations += solve_linear_system(dt, update);
-        update_constraints.distribute(update);
-        ++newton_iterations;
-
-        // Backtracking line search on |R|.
-        owned_work            = current;
-        double alpha          = 1.;
-        double trial_residual = 0.;
-        for (unsigned int ls = 0;; ++ls)
-          {
-            trial = owned_work;
-            trial.add(alpha, update);
-            current        = trial;
-            trial_residual = assemble(false, dt);
-            // The first update must be taken whole: it carries the
-            // boundary values.
-            if (first || !np.line_search || trial_residual < residual ||
-                ls >= np.max_line_search_steps)
-              break;
-            alpha *= 0.5;
-          }
-        residual = trial_residual;
-        residuals.push_back(residual);
-        if (np.verbose)
-          pcout << "    newton " << newton_iterations << " |R| " << residual
-                << " alpha " << alpha << " |dx| " << update.l2_norm()
-                << std::endl;
-
-        // The update criterion compares with the first update of the step,
-        // which carries the step's whole change: the residual alone has a
-        // round-off floor set by the size of the terms (rho v/dt), not by
-        // their sum.
-        const double update_norm = alpha * update.l2_norm();
-        if (first)
-          first_update_norm = update_norm;
-        converged =
-          single_update ||
-          residual <=
-            std::max(np.absolute_residual_tolerance,
-                     np.relative_residual_tolerance * initial_residual) ||
-          (!first && update_norm <= np.update_tolerance * first_update_norm);
-        if (!std::isfinite(residual))
-          break;
-      }
-
+    const bool converged =
+      prm.physics.coupling == "partitioned" && has_fluid && has_solid ?
+        partitioned_solve(dt, residuals) :
+        newton_solve(dt,
+                     increment_constraints,
+                     newton_constraints,
+                     nullptr,
+                     true,
+                     residuals);
     if (!converged)
       {
         current = old;
@@ -679,6 +621,95 @@ namespace impinge
     current_time = t_new;
     old          = current;
     return true;
+  }
+
+  bool
+  Simulator::newton_solve(const double                     dt,
+                          const AffineConstraints<double> &first_constraints,
+                          const AffineConstraints<double> &later_constraints,
+                          const IndexSet                  *rows,
+                          const bool                       first_carries_values,
+                          std::vector<double>             &residuals)
+  {
+    BlockVector update(owned_partitioning, mpi_communicator);
+    BlockVector trial(owned_partitioning, mpi_communicator);
+    const auto  residual_norm = [&]() {
+      const double full = assemble(false, dt);
+      if (rows == nullptr)
+        return full;
+      double sum = 0.;
+      for (const auto i : *rows)
+        sum += system_rhs(i) * system_rhs(i);
+      return std::sqrt(Utilities::MPI::sum(sum, mpi_communicator));
+    };
+
+    double residual = residual_norm();
+    // The relative tolerance refers to the largest initial residual of the
+    // run, so that a step that starts almost in equilibrium (a wave that has
+    // left, a load that has stopped) does not chase round-off.
+    reference_residual            = std::max(reference_residual, residual);
+    const double initial_residual = reference_residual;
+    residuals.push_back(residual);
+    const auto &np = prm.newton;
+    // At least one update: it carries the new boundary values, which the
+    // residual of the guess does not see (constrained rows are zero).
+    bool         converged         = false;
+    unsigned int iterations        = 0;
+    double       first_update_norm = 0.;
+
+    while (!converged && iterations < np.max_iterations)
+      {
+        const bool                       first = iterations == 0;
+        const AffineConstraints<double> &update_constraints =
+          first ? first_constraints : later_constraints;
+        assemble(true, dt, &update_constraints);
+        update = 0.;
+        linear_iterations += solve_linear_system(dt, update);
+        update_constraints.distribute(update);
+        ++iterations;
+        ++newton_iterations;
+
+        // Backtracking line search on |R|.
+        owned_work            = current;
+        double alpha          = 1.;
+        double trial_residual = 0.;
+        for (unsigned int ls = 0;; ++ls)
+          {
+            trial = owned_work;
+            trial.add(alpha, update);
+            current        = trial;
+            trial_residual = residual_norm();
+            // The first update must be taken whole when it carries the
+            // boundary values.
+            if ((first && first_carries_values) || !np.line_search ||
+                trial_residual < residual || ls >= np.max_line_search_steps)
+              break;
+            alpha *= 0.5;
+          }
+        residual = trial_residual;
+        residuals.push_back(residual);
+        if (np.verbose)
+          pcout << "    newton " << newton_iterations << " |R| " << residual
+                << " alpha " << alpha << " |dx| " << update.l2_norm()
+                << std::endl;
+
+        // The update criterion compares with the first update of the step,
+        // which carries the step's whole change: the residual alone has a
+        // round-off floor set by the size of the terms (rho v/dt), not by
+        // their sum.
+        const double update_norm = alpha * update.l2_norm();
+        if (first)
+          first_update_norm = update_norm;
+        converged =
+          single_update ||
+          residual <=
+            std::max(np.absolute_residual_tolerance,
+                     np.relative_residual_tolerance * initial_residual) ||
+          (!first && update_norm <= np.update_tolerance * first_update_norm);
+        if (!std::isfinite(residual))
+          break;
+      }
+    return converged;
   }
 
   double
@@ -830,6 +861,9 @@ namespace impinge
           stats.linear_iterations += linear_iterations;
           stats.max_newton_per_step =
             std::max(stats.max_newton_per_step, newton_iterations);
+          stats.coupling_iterations += coupling_iterations;
+          stats.max_coupling_per_step =
+            std::max(stats.max_coupling_per_step, coupling_iterations);
         }
 
         write_time_series_row();

@@ -93,8 +93,32 @@ namespace impinge
        * in one Newton system; "rigid" holds the solid at rest (v = u = 0 on
        * every solid DoF), so that the substrate surface is a no-slip wall;
        * "one-way" runs the fluid on a rigid wall, then the solid under the
-       * recorded wall traction (solver/one_way.h). */
+       * recorded wall traction (solver/one_way.h); "partitioned" solves the
+       * two-way problem by Dirichlet-Neumann fixed-point iterations between
+       * the fluid (with mesh) and the solid, with Aitken relaxation of the
+       * interface state (solver/partitioned.cc). */
       std::string coupling = "two-way";
+
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Subsection "Partitioned coupling": the fixed-point iterations of
+     * <Physics/Coupling> = partitioned. */
+    struct PartitionedCoupling
+    {
+      /** Coupling iterations per time step before the step is retried with
+       * half the step size. */
+      unsigned int max_iterations = 50;
+      /** Relaxation factor omega_0 of the first iteration of a step [-];
+       * Aitken's rule sets the later ones. */
+      double initial_relaxation = 0.5;
+      /** Converged when the interface state (u, v at the interface DoFs)
+       * changes by less than this, relative to its change over the step
+       * [-], or when the monolithic residual meets the Newton tolerances. */
+      double tolerance = 1e-8;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
@@ -212,6 +236,9 @@ namespace impinge
       unsigned int amg_smoother_sweeps = 4;
       /** Inner solver on the velocity block when there is fluid. */
       std::string fluid_velocity_preconditioner = "ilu"; ///< ilu|amg
+      /** Solve a Newton step with the direct solver when the Krylov method
+       * reaches its iteration limit. */
+      bool direct_fallback = false;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
@@ -308,6 +335,10 @@ namespace impinge
       double       time_interval = 0.; ///< write VTU every T [s]; 0: off
       std::string  summary_file;       ///< physics summary, or empty
       bool         progress = true;
+      /** Write the VTU on the deformed configuration x = X + u (an
+       * Eulerian mapping; gradients, stresses and vorticity spatial), or on
+       * the reference mesh. */
+      bool deformed_mesh = true;
       /** Write the fluid's wall traction every step (wall_traction.csv). */
       bool wall_traction = false;
       /** t* values at which wall and axis profiles are written. */
@@ -330,19 +361,20 @@ namespace impinge
     /** Everything, with the name of the file it came from. */
     struct All
     {
-      std::string        input_file;
-      Geometry           geometry;
-      FiniteElements     finite_elements;
-      Solid              solid;
-      Fluid              fluid;
-      Physics            physics;
-      TimeStepping       time_stepping;
-      Newton             newton;
-      LinearSolver       linear_solver;
-      Refinement         refinement;
-      BoundaryConditions boundary_conditions;
-      InitialConditions  initial_conditions;
-      Output             output;
+      std::string         input_file;
+      Geometry            geometry;
+      FiniteElements      finite_elements;
+      Solid               solid;
+      Fluid               fluid;
+      Physics             physics;
+      PartitionedCoupling partitioned;
+      TimeStepping        time_stepping;
+      Newton              newton;
+      LinearSolver        linear_solver;
+      Refinement          refinement;
+      BoundaryConditions  boundary_conditions;
+      InitialConditions   initial_conditions;
+      Output              output;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

@@ -68,6 +68,25 @@ namespace impinge
       return F;
     }
 
+    /**
+     * The material gradient grad_X u from the spatial gradient grad_x u of
+     * the same displacement, which is what FEValues returns on a mesh moved
+     * by an Eulerian mapping x = X + u: grad_x u = I - F^{-1}, so
+     * grad_X u = (I - grad_x u)^{-1} - I. The output builds the stresses of
+     * the deformed configuration from it.
+     */
+    inline Tensor<2, dim>
+    material_gradient(const Tensor<2, dim> &spatial_gradient)
+    {
+      Tensor<2, dim> F_inverse = -spatial_gradient;
+      for (unsigned int i = 0; i < dim; ++i)
+        F_inverse[i][i] += 1.;
+      Tensor<2, dim> H = dealii::invert(F_inverse);
+      for (unsigned int i = 0; i < dim; ++i)
+        H[i][i] -= 1.;
+      return H;
+    }
+
     /** Green-Lagrange strain E = (F^T F - I)/2, eq. (9) of the seed. */
     template <typename Number>
     Tensor<2, 3, Number>

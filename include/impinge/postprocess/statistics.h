@@ -99,6 +99,10 @@ namespace impinge
     unsigned int newton_iterations           = 0;
     unsigned int linear_iterations           = 0;
     unsigned int max_newton_per_step         = 0;
+    /** Fluid-solid iterations of the partitioned coupling. */
+    unsigned int coupling_iterations = 0, max_coupling_per_step = 0;
+    /** Newton steps solved by <Linear solver/Direct fallback>. */
+    unsigned int direct_fallbacks = 0;
     /** Residual norms of the Newton iterations of the first step. */
     std::vector<double> first_step_residuals;
 

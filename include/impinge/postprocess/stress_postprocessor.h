@@ -13,11 +13,17 @@ namespace impinge
    * hoop component sigma_tt uses u_r / r, replaced on the axis by its limit
    * du_r/dr; in planar runs sigma_tt is the out-of-plane (plane strain)
    * stress.
+   *
+   * With @p spatial_gradients (output through an Eulerian mapping) the
+   * gradients and points DataOut passes are those of the deformed
+   * configuration: grad_X u then comes from SolidKernels::material_gradient
+   * and the reference radius from r - u_r.
    */
   class StressPostprocessor : public dealii::DataPostprocessor<dim>
   {
   public:
-    StressPostprocessor(const Parameters::All &parameters);
+    StressPostprocessor(const Parameters::All &parameters,
+                        bool                   spatial_gradients = false);
 
     void
     evaluate_vector_field(
@@ -33,12 +39,15 @@ namespace impinge
 
   private:
     const Parameters::All &prm;
+    const bool             spatial;
   };
 
   /**
    * Fluid fields for DataOut: mixture density and viscosity from phi, and
    * the vorticity dv_x/dy - dv_y/dx (the azimuthal component in
-   * axisymmetric), on the reference mesh.
+   * axisymmetric), from the gradients DataOut passes: spatial ones when the
+   * output goes through the Eulerian mapping, on the reference mesh
+   * otherwise.
    */
   class FluidPostprocessor : public dealii::DataPostprocessor<dim>
   {

@@ -160,6 +160,32 @@ namespace impinge
     fluid_time_step(double dt_current);
 
     /**
+     * Newton's method on the rows of the current step, from the state in
+     * current. The first update uses @p first_constraints (which may carry
+     * boundary values: with @p first_carries_values it is taken whole), the
+     * later ones @p later_constraints. The residual norm is taken over the
+     * owned @p rows (all rows if nullptr). Appends the residuals; returns
+     * whether it converged.
+     */
+    bool
+    newton_solve(double                                   dt,
+                 const dealii::AffineConstraints<double> &first_constraints,
+                 const dealii::AffineConstraints<double> &later_constraints,
+                 const dealii::IndexSet                  *rows,
+                 bool                                     first_carries_values,
+                 std::vector<double>                     &residuals);
+
+    /**
+     * The step of <Physics/Coupling> = partitioned (solver/partitioned.cc):
+     * Dirichlet-Neumann iterations between the fluid with its mesh and the
+     * solid, each a Newton solve of the monolithic Jacobian with the other
+     * field held, and Aitken relaxation of the interface state. Returns
+     * whether the iterations converged.
+     */
+    bool
+    partitioned_solve(double dt, std::vector<double> &residuals);
+
+    /**
      * The bound-preserving correction of the phase field after a step
      * (<Fluid/Phase field limiter>): phi is clipped to [0, 1] at the nodes
      * and the volume this removes or adds is returned in proportion to
@@ -193,6 +219,10 @@ namespace impinge
     /** Solve J dx = -R; returns the Krylov iterations (0 for direct). */
     unsigned int
     solve_linear_system(double dt, BlockVector &update);
+    /** Solve J dx = -R with <Linear solver/Direct solver> (the monolithic
+     * copy of the block Jacobian). */
+    void
+    solve_direct(BlockVector &update);
     /** Near-null-space vectors of the displacement block for ML. */
     void
     setup_null_space();
@@ -337,6 +367,8 @@ namespace impinge
     double       reference_residual = 0.; ///< largest initial |R| so far
     std::chrono::steady_clock::time_point run_start;
     unsigned int                          linear_iterations = 0;
+    /** Fluid-solid iterations of the step (partitioned coupling). */
+    unsigned int coupling_iterations = 0;
   };
 } // namespace impinge
 
