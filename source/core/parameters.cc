@@ -1380,6 +1380,11 @@ namespace impinge
                     "= one-way needs the generated layout with a fluid and a "
                     "solid region (<Geometry/Fluid region> and <Geometry/"
                     "Solid region> true, no <Geometry/Mesh file>).");
+      if (physics.coupling == "partitioned" && linear_solver.method != "direct")
+        input_error("Physics/Coupling",
+                    "= partitioned needs <Linear solver/Method> = direct: the "
+                    "block preconditioner is built for the monolithic "
+                    "system, not for its fluid and solid sub-problems.");
       if (fluid.prescribed_velocity && fluid.mesh_motion != "none")
         input_error("Fluid/Prescribed velocity",
                     "needs <Fluid/Mesh motion> = none.");

@@ -101,33 +101,51 @@ namespace impinge
     return q;
   }
 
-  double
-  Simulator::min_mesh_jacobian() const
+  void
+  Simulator::for_each_fluid_point(
+    const BlockVector                                 &state,
+    const std::function<void(double, double, double)> &visit) const
   {
-    const auto                       cs = prm.geometry.coordinate_system;
+    const auto                       cs  = prm.geometry.coordinate_system;
+    const bool                       axi = cs == CoordinateSystem::axisymmetric;
     const QGauss<dim>                quadrature(fe.degree + 1);
     FEValues<dim>                    fev(mapping,
                       fe,
                       quadrature,
                       update_values | update_gradients |
-                        update_quadrature_points);
+                        update_quadrature_points | update_JxW_values);
     const FEValuesExtractors::Vector displacement(Layout::displacement);
+    const FEValuesExtractors::Scalar phase(Layout::phase_field);
+    std::vector<double>              phi(quadrature.size());
     std::vector<Tensor<1, dim>>      u(quadrature.size());
     std::vector<Tensor<2, dim>>      grad_u(quadrature.size());
-    double                           j_min = 1e300;
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->is_locally_owned() && !Geometry::is_solid(cell))
         {
           fev.reinit(cell);
-          fev[displacement].get_function_values(current, u);
-          fev[displacement].get_function_gradients(current, grad_u);
+          fev[phase].get_function_values(state, phi);
+          fev[displacement].get_function_values(state, u);
+          fev[displacement].get_function_gradients(state, grad_u);
           for (unsigned int k = 0; k < quadrature.size(); ++k)
-            j_min = std::min(
-              j_min,
-              FluidKernels::jacobian(SolidKernels::deformation_gradient(
-                SolidKernels::lifted_gradient(
-                  grad_u[k], u[k][0], fev.quadrature_point(k)[0], cs))));
+            {
+              const Point<dim> &X = fev.quadrature_point(k);
+              const double      J =
+                FluidKernels::jacobian(SolidKernels::deformation_gradient(
+                  SolidKernels::lifted_gradient(grad_u[k], u[k][0], X[0], cs)));
+              visit(J,
+                    fev.JxW(k) * (axi ? 2. * numbers::PI * X[0] : 1.),
+                    phi[k]);
+            }
         }
+  }
+
+  double
+  Simulator::min_mesh_jacobian() const
+  {
+    double j_min = 1e300;
+    for_each_fluid_point(current, [&](const double J, double, double) {
+      j_min = std::min(j_min, J);
+    });
     return Utilities::MPI::min(j_min, mpi_communicator);
   }
 

@@ -104,6 +104,15 @@ namespace impinge
     constraints.distribute(owned_work);
     current = owned_work;
 
+    // The tolerances refer to the monolithic residual, as in the monolithic
+    // step; a failed step leaves the reference as it was.
+    const double previous_reference = reference_residual;
+    reference_residual = std::max(reference_residual, assemble(false, dt));
+    const auto fail    = [&]() {
+      reference_residual = previous_reference;
+      return false;
+    };
+
     const auto interface_state = [&]() {
       std::vector<double> x(interface.size());
       for (std::size_t k = 0; k < interface.size(); ++k)
@@ -111,8 +120,16 @@ namespace impinge
       return x;
     };
     const std::vector<double> x_old = interface_state();
-    std::vector<double>       x_G   = x_old, r_prev;
-    double                    omega = pc.initial_relaxation;
+    std::vector<double>       x_G = x_old, x_solid = x_old, r_prev;
+    const auto set_interface = [&](const std::vector<double> &x) {
+      owned_work = current;
+      for (std::size_t k = 0; k < interface.size(); ++k)
+        owned_work(interface[k]) = x[k];
+      owned_work.compress(VectorOperation::insert);
+      constraints.distribute(owned_work);
+      current = owned_work;
+    };
+    double omega = pc.initial_relaxation;
 
     for (coupling_iterations = 1; coupling_iterations <= pc.max_iterations;
          ++coupling_iterations)
@@ -122,17 +139,23 @@ namespace impinge
                           fluid_constraints,
                           &fluid_rows,
                           false,
-                          residuals) ||
-            !newton_solve(dt,
+                          residuals))
+          return fail();
+        // The solid starts from its own last state: the relaxed interface is
+        // the fluid's boundary datum, and it would put a kink between the
+        // interface and the solid's interior.
+        if (coupling_iterations > 1)
+          set_interface(x_solid);
+        if (!newton_solve(dt,
                           solid_constraints,
                           solid_constraints,
                           &solid_rows,
                           false,
                           residuals))
-          return false;
+          return fail();
 
-        const std::vector<double> x_solid = interface_state();
-        std::vector<double>       r(interface.size()), change(interface.size());
+        x_solid = interface_state();
+        std::vector<double> r(interface.size()), change(interface.size());
         for (std::size_t k = 0; k < interface.size(); ++k)
           {
             r[k]      = x_solid[k] - x_G[k];
@@ -147,7 +170,7 @@ namespace impinge
           pcout << "  coupling " << coupling_iterations << " |R| " << residual
                 << " |r_G| " << r_norm << " omega " << omega << std::endl;
         if (!std::isfinite(residual))
-          return false;
+          return fail();
         if (residual <=
               std::max(np.absolute_residual_tolerance,
                        np.relative_residual_tolerance * reference_residual) ||
@@ -171,18 +194,13 @@ namespace impinge
 
         // The fluid of the next iteration sees the relaxed interface; the
         // hanging interface nodes follow it.
-        owned_work = current;
-        for (std::size_t k = 0; k < interface.size(); ++k)
-          owned_work(interface[k]) = x_G[k];
-        owned_work.compress(VectorOperation::insert);
-        constraints.distribute(owned_work);
-        current = owned_work;
+        set_interface(x_G);
       }
     coupling_iterations = pc.max_iterations;
     pcout << "  the partitioned coupling did not converge in "
           << pc.max_iterations
           << " iterations (<Partitioned coupling/Maximum iterations>)"
           << std::endl;
-    return false;
+    return fail();
   }
 } // namespace impinge

@@ -17,37 +17,11 @@ namespace impinge
   double
   Simulator::phase_volume(const BlockVector &state) const
   {
-    const auto                       cs  = prm.geometry.coordinate_system;
-    const bool                       axi = cs == CoordinateSystem::axisymmetric;
-    const QGauss<dim>                quadrature(fe.degree + 1);
-    FEValues<dim>                    fev(mapping,
-                      fe,
-                      quadrature,
-                      update_values | update_gradients |
-                        update_quadrature_points | update_JxW_values);
-    const FEValuesExtractors::Vector displacement(Layout::displacement);
-    const FEValuesExtractors::Scalar phase(Layout::phase_field);
-    std::vector<double>              phi(quadrature.size());
-    std::vector<Tensor<1, dim>>      u(quadrature.size());
-    std::vector<Tensor<2, dim>>      grad_u(quadrature.size());
-    double                           volume = 0.;
-    for (const auto &cell : dofs.active_cell_iterators())
-      if (cell->is_locally_owned() && !Geometry::is_solid(cell))
-        {
-          fev.reinit(cell);
-          fev[phase].get_function_values(state, phi);
-          fev[displacement].get_function_values(state, u);
-          fev[displacement].get_function_gradients(state, grad_u);
-          for (unsigned int k = 0; k < quadrature.size(); ++k)
-            {
-              const Point<dim> &X = fev.quadrature_point(k);
-              const double      J =
-                FluidKernels::jacobian(SolidKernels::deformation_gradient(
-                  SolidKernels::lifted_gradient(grad_u[k], u[k][0], X[0], cs)));
-              volume +=
-                phi[k] * fev.JxW(k) * J * (axi ? 2. * numbers::PI * X[0] : 1.);
-            }
-        }
+    double volume = 0.;
+    for_each_fluid_point(state,
+                         [&](const double J, const double w, const double phi) {
+                           volume += phi * J * w;
+                         });
     return Utilities::MPI::sum(volume, mpi_communicator);
   }
 

@@ -569,15 +569,16 @@ namespace impinge
     coupling_iterations = 0;
     std::vector<double> residuals;
 
-    const bool converged =
-      prm.physics.coupling == "partitioned" && has_fluid && has_solid ?
-        partitioned_solve(dt, residuals) :
-        newton_solve(dt,
-                     increment_constraints,
-                     newton_constraints,
-                     nullptr,
-                     true,
-                     residuals);
+    // The initial projection holds the solid: nothing to partition.
+    const bool converged = prm.physics.coupling == "partitioned" && has_fluid &&
+                               has_solid && !hold_solid ?
+                             partitioned_solve(dt, residuals) :
+                             newton_solve(dt,
+                                          increment_constraints,
+                                          newton_constraints,
+                                          nullptr,
+                                          true,
+                                          residuals);
     if (!converged)
       {
         current = old;
@@ -647,7 +648,10 @@ namespace impinge
     // The relative tolerance refers to the largest initial residual of the
     // run, so that a step that starts almost in equilibrium (a wave that has
     // left, a load that has stopped) does not chase round-off.
-    reference_residual            = std::max(reference_residual, residual);
+    // Sub-problems (rows given) measure against the reference of the whole
+    // system, which their caller sets.
+    if (rows == nullptr)
+      reference_residual = std::max(reference_residual, residual);
     const double initial_residual = reference_residual;
     residuals.push_back(residual);
     const auto &np = prm.newton;

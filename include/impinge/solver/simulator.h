@@ -23,6 +23,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -132,6 +133,17 @@ namespace impinge
      * of the current state, over all ranks. */
     double
     min_mesh_jacobian() const;
+    /**
+     * Visit the quadrature points of the owned fluid cells for the ghosted
+     * vector @p state: @p visit receives det F of the mesh motion, the
+     * reference weight JxW (times 2 pi r in axisymmetric) and phi there.
+     * The one place that builds J = det F from the displacement for
+     * postprocessing (min_mesh_jacobian, phase_volume).
+     */
+    void
+    for_each_fluid_point(
+      const BlockVector                                 &state,
+      const std::function<void(double, double, double)> &visit) const;
 
     // --- setup (simulator.cc)
     void
