@@ -31,9 +31,10 @@ namespace impinge
    *
    *  1. the fluid (with the mesh) is solved with the solid's unknowns held:
    *     the interface moves as x_G^k prescribes;
-   *  2. the solid is solved with the fluid's unknowns held: the interface
-   *     rows carry the solid's and the fluid cells' residuals, so the solid
-   *     feels the consistent traction of the fluid state of step 1;
+   *  2. the solid is solved, from its own last state, with the fluid's
+   *     unknowns held: the interface rows carry the solid's and the fluid
+   *     cells' residuals, so the solid feels the consistent traction of the
+   *     fluid state of step 1;
    *  3. the interface state x~ of the solid solve gives r_k = x~ - x_G^k, and
    *     x_G^{k+1} = x_G^k + omega_k r_k with Aitken's factor
    *     omega_k = -omega_{k-1} r_{k-1}.(r_k - r_{k-1}) / |r_k - r_{k-1}|^2.
