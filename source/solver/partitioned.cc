@@ -135,24 +135,16 @@ namespace impinge
     for (coupling_iterations = 1; coupling_iterations <= pc.max_iterations;
          ++coupling_iterations)
       {
-        if (!newton_solve(dt,
-                          fluid_constraints,
-                          fluid_constraints,
-                          &fluid_rows,
-                          false,
-                          residuals))
+        if (!newton_solve(
+              dt, fluid_constraints, fluid_constraints, &fluid_rows, residuals))
           return fail();
         // The solid starts from its own last state: the relaxed interface is
         // the fluid's boundary datum, and it would put a kink between the
         // interface and the solid's interior.
         if (coupling_iterations > 1)
           set_interface(x_solid);
-        if (!newton_solve(dt,
-                          solid_constraints,
-                          solid_constraints,
-                          &solid_rows,
-                          false,
-                          residuals))
+        if (!newton_solve(
+              dt, solid_constraints, solid_constraints, &solid_rows, residuals))
           return fail();
 
         x_solid = interface_state();

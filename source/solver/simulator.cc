@@ -577,7 +577,6 @@ namespace impinge
                                           increment_constraints,
                                           newton_constraints,
                                           nullptr,
-                                          true,
                                           residuals);
     if (!converged)
       {
@@ -629,9 +628,9 @@ namespace impinge
                           const AffineConstraints<double> &first_constraints,
                           const AffineConstraints<double> &later_constraints,
                           const IndexSet                  *rows,
-                          const bool                       first_carries_values,
                           std::vector<double>             &residuals)
   {
+    const bool  first_carries_values = &first_constraints != &later_constraints;
     BlockVector update(owned_partitioning, mpi_communicator);
     BlockVector trial(owned_partitioning, mpi_communicator);
     const auto  residual_norm = [&]() {

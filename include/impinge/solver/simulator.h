@@ -173,18 +173,17 @@ namespace impinge
 
     /**
      * Newton's method on the rows of the current step, from the state in
-     * current. The first update uses @p first_constraints (which may carry
-     * boundary values: with @p first_carries_values it is taken whole), the
-     * later ones @p later_constraints. The residual norm is taken over the
-     * owned @p rows (all rows if nullptr). Appends the residuals; returns
-     * whether it converged.
+     * current. The first update uses @p first_constraints, the later ones
+     * @p later_constraints; when the two differ, the first carries boundary
+     * values and is taken whole. The residual norm is taken over the owned
+     * @p rows (all rows if nullptr). Appends the residuals; returns whether
+     * it converged.
      */
     bool
     newton_solve(double                                   dt,
                  const dealii::AffineConstraints<double> &first_constraints,
                  const dealii::AffineConstraints<double> &later_constraints,
                  const dealii::IndexSet                  *rows,
-                 bool                                     first_carries_values,
                  std::vector<double>                     &residuals);
 
     /**
