@@ -6,6 +6,10 @@
 // - the semi-implicit capillary stress adds dt sigma |g| L P: nothing for
 //   a normal velocity gradient, all of a tangential or hoop one;
 // - the regularisation flux vanishes on the equilibrium profile;
+// - the profile distance inverts the equilibrium profile; the curvature
+//   of the normal field of a circle (planar) and a sphere (axisymmetric,
+//   hoop term n_r / r) is 1/R and 2/R; the curvature force is
+//   sigma kappa grad phi;
 // - the level-line pieces of a linear field on a triangle are exact, and
 //   the circle assembled from them has its length and area;
 // - the Newtonian stress has trace -3 p + 2 mu div v;
@@ -113,6 +117,44 @@ main(int argc, char **argv)
       }
     out << "regularisation flux vanishes on the profile: "
         << (worst < 1e-14 ? "yes" : "NO") << std::endl;
+  }
+  {
+    // d = epsilon ln(phi / (1 - phi)) undoes phi = 1/(1 + exp(-d/eps)),
+    // with d > 0 in the liquid.
+    const double eps   = 0.01;
+    double       worst = 0.;
+    for (double d = -0.1; d <= 0.1; d += 0.005)
+      worst = std::max(
+        worst, std::abs(profile_distance(interface_profile(-d, eps), eps) - d));
+    // The normal n = grad phi / |grad phi| of a drop of radius R centred at
+    // the origin points inward, n = -x/|x|; grad n = -(I - n n)/|x|. At
+    // |x| = R the curvature is 1/R in planar and 2/R (with n_r / r) in
+    // axisymmetric.
+    const double   R = 0.3;
+    Tensor<1, dim> x;
+    x[0] = 0.18, x[1] = 0.24; // |x| = R
+    const Tensor<1, dim> n = -x / x.norm();
+    Tensor<2, dim>       grad_n;
+    for (unsigned int i = 0; i < dim; ++i)
+      for (unsigned int j = 0; j < dim; ++j)
+        grad_n[i][j] = -((i == j ? 1. : 0.) - n[i] * n[j]) / R;
+    const double kp =
+      interface_curvature(grad_n, n[0], x[0], CoordinateSystem::planar);
+    const double ka =
+      interface_curvature(grad_n, n[0], x[0], CoordinateSystem::axisymmetric);
+    const Tensor<1, dim> g = 7. * n;
+    const Tensor<1, dim> f = curvature_force(kp, g, 0.5);
+    out << "profile distance inverts the profile: "
+        << (worst < 1e-12 ? "yes" : "NO") << ", curvature of a circle 1/R: "
+        << (std::abs(kp - 1. / R) < 1e-12 ? "yes" : "NO")
+        << ", of a sphere 2/R: "
+        << (std::abs(ka - 2. / R) < 1e-12 ? "yes" : "NO")
+        << ", force sigma kappa grad phi: "
+        << ((f - 0.5 * kp * g).norm() < 1e-12 ? "yes" : "NO")
+        << ", nodal normal of a unit gradient: "
+        << (std::abs(nodal_normal(g / 7., 1e-3).norm() - 1.) < 1e-6 ? "yes" :
+                                                                      "NO")
+        << std::endl;
   }
   {
     // Wall y = 0 below the fluid (outward normal -e_y): pressure p pushes

@@ -7,7 +7,10 @@
 // and the time terms are all active, the mesh visibly deformed) and the
 // assembled J d is compared with (R(x + e d) - R(x - e d)) / 2e along a
 // pseudo-random direction d. An exact (Sacado) Jacobian agrees to about
-// 1e-9; a missing term gives 1e-3 or more.
+// 1e-9; a missing term gives 1e-3 or more. The SUPG runs are repeated with
+// the balanced curvature force (its curvature is that of the step's start,
+// so the force sigma kappa_h grad phi_{n+1} is differentiated in phi and
+// in the mesh displacement).
 
 #include <impinge/solver/simulator.h>
 
@@ -21,7 +24,7 @@ using namespace impinge;
 namespace
 {
   std::string
-  input(const bool axisymmetric, const bool supg)
+  input(const bool axisymmetric, const bool supg, const bool curvature)
   {
     std::ostringstream s;
     s << "subsection Geometry\n"
@@ -38,7 +41,9 @@ namespace
       << "  set Liquid density = 1000\n  set Liquid viscosity = 0.1\n"
       << "  set Gas density = 10\n  set Gas viscosity = 0.01\n"
       << "  set Surface tension = 1\n  set Mesh motion = harmonic\n"
-      << "  set SUPG = " << (supg ? "true" : "false") << "\nend\n"
+      << "  set SUPG = " << (supg ? "true" : "false")
+      << "\n  set Surface force = " << (curvature ? "curvature" : "stress")
+      << "\nend\n"
       << "subsection Time stepping\n  set Scheme = theta\n  set Theta = 1\n"
       << "  set Time step = 0.02\n  set CFL number = 0\n"
       << "  set End time = 0.04\nend\n"
@@ -63,16 +68,19 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   auto                            &out = impinge_tests::output();
   for (const bool axi : {false, true})
-    for (const bool supg : {false, true})
+    for (const auto &[supg, curvature] : {std::pair(false, false),
+                                          std::pair(true, false),
+                                          std::pair(true, true)})
       {
         Parameters::All  parameters;
         ParameterHandler prm;
-        parameters.read_from_string(input(axi, supg), prm);
+        parameters.read_from_string(input(axi, supg, curvature), prm);
         Simulator sim(parameters, MPI_COMM_WORLD);
         sim.run();
         const double error = sim.jacobian_error(0.02, 0.1, 1e-3);
         out << (axi ? "axisymmetric" : "planar")
             << (supg ? ", SUPG" : ", Galerkin")
+            << (curvature ? ", curvature force" : "")
             << ": |J d - FD| / |J d| below 1e-6: "
             << (error < 1e-6 ? "yes" : "NO") << std::endl;
         std::cerr << "jacobian error " << error << std::endl;

@@ -7,8 +7,12 @@
 // ratio 100, Laplace number rho_l sigma 2R / mu_l^2 = 500. Both meshes use
 // the same interface thickness epsilon = 1/64 (half the finer cell), so the
 // finer mesh resolves the same diffuse interface better; the Laplace jump
-// is checked on the finer mesh. (With epsilon proportional to h the
-// currents do not fall: doc/fluid-validation.md.)
+// is checked on the finer mesh.
+// With epsilon proportional to h (half the cell) the capillary-stress form
+// leaves currents that do not fall; the balanced curvature form
+// (<Fluid/Surface force> = curvature) must make them smaller on the finer
+// mesh, keep the Laplace jump within 2 % there, and stay at least ten times
+// below the stress form on the finer mesh (doc/fluid-validation.md).
 
 #include <deal.II/base/quadrature_lib.h>
 
@@ -17,6 +21,7 @@
 
 #include <impinge/solver/simulator.h>
 
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -27,8 +32,15 @@ using namespace impinge;
 
 namespace
 {
+  /** Interface thickness and surface force of a run. */
+  struct Variant
+  {
+    bool fixed_epsilon; ///< epsilon = 1/64, else half the cell
+    bool curvature;     ///< balanced curvature form, else capillary stress
+  };
+
   std::string
-  input(const bool axisymmetric, const unsigned int level)
+  input(const bool axisymmetric, const unsigned int level, const Variant v)
   {
     std::ostringstream s;
     s << "subsection Geometry\n"
@@ -41,7 +53,10 @@ namespace
       << "  set Liquid density = 1000\n  set Liquid viscosity = 1\n"
       << "  set Gas density = 1\n  set Gas viscosity = 0.01\n"
       << "  set Surface tension = 1\n  set Mobility = 0.1\n"
-      << "  set Interface thickness = 0.015625\nend\n"
+      << "  set Interface thickness = " << (v.fixed_epsilon ? 0.015625 : 0.)
+      << "\n  set Surface force = " << (v.curvature ? "curvature" : "stress")
+      << "\n  set Surface tension treatment = "
+      << (v.fixed_epsilon ? "implicit" : "semi-implicit") << "\nend\n"
       << "subsection Time stepping\n  set Time step = 0.01\n"
       << "  set End time = 0.1\nend\n"
       << "subsection Mesh refinement\n"
@@ -112,30 +127,57 @@ main(int argc, char **argv)
   out << std::setprecision(3);
   for (const bool axi : {false, true})
     {
-      const double exact = (axi ? 2. : 1.) * 1. / 0.25;
-      double       speed[2];
-      for (const unsigned int level : {2u, 3u})
-        {
-          Parameters::All  parameters;
-          ParameterHandler prm;
-          parameters.read_from_string(input(axi, level), prm);
-          Simulator sim(parameters, MPI_COMM_WORLD);
-          sim.run();
-          const double jump  = pressure_jump(sim);
-          const double error = std::abs(jump - exact) / exact;
-          speed[level - 2]   = sim.statistics().last.max_fluid_speed;
-          out << (axi ? "axisymmetric" : "planar") << " h = 1/"
-              << 4 * (1 << level) << ": jump / Laplace value = " << std::fixed
-              << std::setprecision(3) << jump / exact << std::defaultfloat;
-          if (level == 3)
-            out << ", within 2 %: " << (error < 0.02 ? "yes" : "NO");
-          out << std::endl;
-          out << "  relative volume drift below 1e-6: "
-              << (sim.statistics().max_volume_drift < 1e-6 ? "yes" : "NO")
-              << std::endl;
-        }
-      out << (axi ? "axisymmetric" : "planar")
-          << ": spurious currents smaller on the finer mesh: "
-          << (speed[1] < speed[0] ? "yes" : "NO") << std::endl;
+      const std::string name  = axi ? "axisymmetric" : "planar";
+      const double      exact = (axi ? 2. : 1.) * 1. / 0.25;
+      // Runs a variant on levels 2 and 3; returns the largest speed at the
+      // end on each.
+      const auto run = [&](const Variant v, const std::string &label) {
+        std::array<double, 2> speed, energy;
+        for (const unsigned int level : {2u, 3u})
+          {
+            Parameters::All  parameters;
+            ParameterHandler prm;
+            parameters.read_from_string(input(axi, level, v), prm);
+            Simulator sim(parameters, MPI_COMM_WORLD);
+            sim.run();
+            const double jump  = pressure_jump(sim);
+            const double error = std::abs(jump - exact) / exact;
+            speed[level - 2]   = sim.statistics().last.max_fluid_speed;
+            energy[level - 2]  = sim.statistics().last.fluid_kinetic_energy;
+            out << name << label << " h = 1/" << 4 * (1 << level)
+                << ": jump / Laplace value = " << std::fixed
+                << std::setprecision(3) << jump / exact << std::defaultfloat;
+            if (level == 3)
+              out << ", within 2 %: " << (error < 0.02 ? "yes" : "NO");
+            out << std::endl;
+            out << "  relative volume drift below 1e-6: "
+                << (sim.statistics().max_volume_drift < 1e-6 ? "yes" : "NO")
+                << std::endl;
+          }
+        // The stress form with epsilon = h/2 is run for the comparison
+        // below only. The kinetic energy measures the currents of the whole
+        // field; with epsilon = h/2 the largest speed of the curvature form
+        // in axisymmetric sits at a few nodes on the axis and is not
+        // checked (doc/fluid-validation.md).
+        if (v.fixed_epsilon || (v.curvature && !axi))
+          out << name << label
+              << ": spurious currents (largest speed) smaller on the finer "
+                 "mesh: "
+              << (speed[1] < speed[0] ? "yes" : "NO") << std::endl;
+        if (v.curvature)
+          out << name << label
+              << ": spurious currents (kinetic energy) smaller on the finer "
+                 "mesh: "
+              << (energy[1] < energy[0] ? "yes" : "NO") << std::endl;
+        return speed;
+      };
+      run({true, false}, "");
+      const auto stress = run({false, false}, ", epsilon = h/2, stress form");
+      const auto curvature =
+        run({false, true}, ", epsilon = h/2, curvature form");
+      out << name
+          << ": curvature-form currents below 1/10 of the stress form's "
+             "on the finer mesh: "
+          << (curvature[1] < 0.1 * stress[1] ? "yes" : "NO") << std::endl;
     }
 }

@@ -1070,6 +1070,19 @@ namespace impinge
         "surface Laplacian of the new velocity, Hysing 2006), which "
         "removes the phi-to-velocity coupling from the linear "
         "system and keeps steps near the capillary limit stable.");
+      prm.declare_entry(
+        "Surface force",
+        "stress",
+        Patterns::Selection("stress|curvature"),
+        "stress: the capillary stress sigma (|g| I - g g / |g|), "
+        "g = grad phi, tested with grad psi (no curvature needed); "
+        "curvature: the balanced force sigma kappa_h grad phi, with "
+        "kappa_h = -div n_h projected onto the phase-field space from "
+        "the nodal normal n_h of the old phase field. The pressure "
+        "balances a constant kappa_h exactly, because sigma kappa_h phi "
+        "lies in the pressure space when phi and p share the element. "
+        "With semi-implicit treatment the surface viscosity "
+        "dt T_n grad v is kept.");
       prm.declare_entry("Interface thickness",
                         "0",
                         Patterns::Double(0.),
@@ -1159,6 +1172,7 @@ namespace impinge
       surface_tension  = prm.get_double("Surface tension");
       semi_implicit_surface_tension =
         prm.get("Surface tension treatment") == "semi-implicit";
+      curvature_surface_force    = prm.get("Surface force") == "curvature";
       interface_thickness        = prm.get_double("Interface thickness");
       interface_thickness_factor = prm.get_double("Interface thickness factor");
       mobility                   = prm.get_double("Mobility");

@@ -47,6 +47,7 @@ namespace impinge
       double       rho_l, rho_g, mu_l, mu_g;
       double       sigma;         ///< surface tension [N/m]
       bool         semi_implicit; ///< capillary stress of phi_n + dt L T_n
+      bool         curvature;     ///< balanced force sigma kappa_h grad phi
       double       epsilon;       ///< interface thickness [m]
       double       gamma;         ///< regularisation velocity [m/s]
       double       delta;         ///< regularisation of |grad phi| [1/m]
@@ -218,6 +219,8 @@ namespace impinge
                         const std::vector<Number>         &x,
                         const std::vector<double>         &x_old,
                         const std::vector<Tensor<1, dim>> &body_force,
+                        const std::vector<double>         &kappa,
+                        const std::vector<Tensor<1, dim>> &nodal_normal,
                         const StepContext                 &ctx,
                         const FluidContext                &fc,
                         const double                       cell_h,
@@ -274,12 +277,28 @@ namespace impinge
           const Tensor<1, dim, Number> grad_x_phi =
             spatial_gradient(g.Finv, now.grad_phi);
           Tensor<2, 3, Number> stress = newtonian_stress(L, now.p, mu);
+          // Surface force: in the stress form all of it is in the stress;
+          // in the curvature form the stress keeps only the surface
+          // viscosity dt L T_n of the semi-implicit treatment.
+          Tensor<1, dim, Number> surface_force;
           if (fc.semi_implicit)
-            stress += semi_implicit_capillary_stress(
-              capillary_stress(
-                spatial_gradient(g.Finv, was.grad_phi), fc.sigma, fc.delta, cs),
-              L,
-              dt);
+            {
+              // phi_n on the new geometry: the pressure gradient it must
+              // balance is spatial at t_{n+1}.
+              const Tensor<1, dim, Number> grad_x_phi_old =
+                spatial_gradient(g.Finv, was.grad_phi);
+              const Tensor<2, 3, Number> T_old =
+                capillary_stress(grad_x_phi_old, fc.sigma, fc.delta, cs);
+              stress += semi_implicit_capillary_stress(T_old, L, dt);
+              if (fc.curvature)
+                {
+                  stress -= T_old;
+                  surface_force =
+                    curvature_force(kappa[q], grad_x_phi_old, fc.sigma);
+                }
+            }
+          else if (fc.curvature)
+            surface_force = curvature_force(kappa[q], grad_x_phi, fc.sigma);
           else
             stress += capillary_stress(grad_x_phi, fc.sigma, fc.delta, cs);
 
@@ -314,7 +333,8 @@ namespace impinge
                     }
                   r_m[d] = rho * ((now.v[d] - was.v[d]) / dt + conv) +
                            grad_x_p[d] - mu * lap - strain -
-                           rho * ctx.gravity[d] - body_force[q][d];
+                           rho * ctx.gravity[d] - body_force[q][d] -
+                           surface_force[d];
                 }
               speed = sqrt(a * a + 1e-30);
               tau   = supg_tau(rho, mu, speed, h, dt);
@@ -333,6 +353,12 @@ namespace impinge
                 g0[k] += g_old.Finv[m][k] * was.grad_phi[m];
             n_old = -g0 / std::sqrt(g0 * g0 + fc.delta * fc.delta);
           }
+          // The recovered normal of the curvature form is smooth along the
+          // interface, where the pointwise one of the steep phi_n has
+          // grid-scale errors that the regularisation would imprint on the
+          // shape.
+          if (fc.curvature)
+            n_old = -nodal_normal[q];
           const Tensor<1, dim, Number> flux = regularisation_flux(
             now.phi, grad_m_phi, n_old, fc.gamma, fc.epsilon);
 
@@ -361,7 +387,9 @@ namespace impinge
                   for (unsigned int k = 0; k < dim; ++k)
                     conv += L[d][k] * a[k];
                   m += rho * ((now.v[d] - was.v[d]) / dt + conv) * N;
-                  m -= (rho * ctx.gravity[d] + body_force[q][d]) * N;
+                  m -= (rho * ctx.gravity[d] + body_force[q][d] +
+                        surface_force[d]) *
+                       N;
                   m += gamma_gd * div_v * div_psi;
                   if (fc.supg)
                     m += tau * rho * (a * gx) * r_m[d];
@@ -701,6 +729,7 @@ namespace impinge
       c.mu_g            = f.gas_viscosity;
       c.sigma           = f.surface_tension;
       c.semi_implicit   = f.semi_implicit_surface_tension;
+      c.curvature       = f.curvature_surface_force && f.surface_tension > 0.;
       c.epsilon         = epsilon;
       c.gamma           = gamma;
       c.delta           = 1e-3 / epsilon;
@@ -851,6 +880,8 @@ namespace impinge
     FullMatrix<double>                   cell_matrix(n, n);
     std::vector<double>                  R(n);
     std::vector<Tensor<1, dim>>          body(quadrature.size());
+    std::vector<double>                  kappa(quadrature.size(), 0.);
+    std::vector<Tensor<1, dim>>          nodal_normal(quadrature.size());
     std::vector<Tensor<1, dim>>          face_traction(face_quadrature.size());
 
     for (const auto &cell : dofs.active_cell_iterators())
@@ -873,6 +904,22 @@ namespace impinge
                         solid ? ctx.theta : 1.,
                         body);
 
+        if (!solid && fc.curvature)
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            {
+              kappa[q]        = 0.;
+              nodal_normal[q] = 0.;
+              for (unsigned int i = 0; i < n; ++i)
+                if (component[i] == Layout::phase_field)
+                  {
+                    const double N = fluid_fev.shape_value(i, q);
+                    kappa[q] += curvature(local_dofs[i]) * N;
+                    for (unsigned int d = 0; d < dim; ++d)
+                      nodal_normal[q][d] +=
+                        interface_normal[d](local_dofs[i]) * N;
+                  }
+            }
+
         // Boundary faces of this cell that carry boundary terms.
         const auto faces =
           solid ? loaded_faces(cell, bc) : fluid_faces(cell, bc);
@@ -884,8 +931,17 @@ namespace impinge
           if (solid)
             solid_cell_residual(fev, component, xs, x_old, body, ctx, Rs);
           else
-            fluid_cell_residual(
-              fluid_fev, component, xs, x_old, body, ctx, fc, cell_h, Rs);
+            fluid_cell_residual(fluid_fev,
+                                component,
+                                xs,
+                                x_old,
+                                body,
+                                kappa,
+                                nodal_normal,
+                                ctx,
+                                fc,
+                                cell_h,
+                                Rs);
           for (const auto &[f, flag] : faces)
             {
               ffev.reinit(cell, f);

@@ -226,6 +226,11 @@ namespace impinge
     owned_work.reinit(owned_partitioning, mpi_communicator);
     current.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
     old.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
+    curvature.reinit(owned_partitioning,
+                     relevant_partitioning,
+                     mpi_communicator);
+    for (auto &n : interface_normal)
+      n.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
   }
 
   void
@@ -563,6 +568,9 @@ namespace impinge
     // values of t_new (increment_constraints).
     make_constraints(t_new, current_time);
     current = old;
+    if (has_fluid && prm.fluid.curvature_surface_force &&
+        prm.fluid.surface_tension > 0.)
+      compute_curvature();
 
     newton_iterations   = 0;
     linear_iterations   = 0;

@@ -151,6 +151,12 @@ namespace impinge
       /** Capillary stress of phi_{n+1} (implicit), or of phi_n plus the
        * implicit surface viscosity dt T_n grad v (semi-implicit). */
       bool semi_implicit_surface_tension = false;
+      /** Discrete surface force: the capillary stress tested with grad psi
+       * (false), or sigma kappa_h grad phi with the curvature kappa_h
+       * projected from the nodal normal (true, balanced force: with a
+       * constant kappa_h the force is the gradient of sigma kappa_h phi,
+       * which the pressure space holds). */
+      bool curvature_surface_force = false;
       /** epsilon of the phi profile 1/(1 + exp(d/epsilon)) [m]; 0: the
        * factor below times the finest cell edge. */
       double interface_thickness        = 0.;

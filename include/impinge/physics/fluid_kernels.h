@@ -5,6 +5,7 @@
 
 #include <impinge/core/types.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <type_traits>
@@ -150,6 +151,68 @@ namespace impinge
         for (unsigned int j = 0; j < 3; ++j)
           S[i][j] = T_old[i][j] + dt * S[i][j];
       return S;
+    }
+
+    /**
+     * Unit normal at a node from the recovered gradient G of phi,
+     * G / (|G|^2 + delta^2)^{1/2}: regularised, so that it fades to zero
+     * where phi is flat instead of taking a random direction.
+     */
+    inline Tensor<1, dim>
+    nodal_normal(const Tensor<1, dim> &G, const double delta)
+    {
+      return G / std::sqrt(G * G + delta * delta);
+    }
+
+    /**
+     * Signed distance to the interface (positive in the liquid) that the
+     * equilibrium profile phi = 1/(1 + exp(-d/epsilon)) gives, d = epsilon
+     * ln(phi/(1 - phi)) [m]; phi is clipped to [1e-6, 1 - 1e-6], so d is
+     * bounded by 13.8 epsilon and constant beyond.
+     */
+    inline double
+    profile_distance(const double phi, const double epsilon)
+    {
+      const double p = std::min(std::max(phi, 1e-6), 1. - 1e-6);
+      return epsilon * std::log(p / (1. - p));
+    }
+
+    /**
+     * Total curvature kappa = -div n of the normal field n = grad phi /
+     * |grad phi| (phi = 1 in the liquid, so that kappa > 0 for a drop):
+     * the trace of the spatial gradient of n, plus n_r / r in axisymmetric
+     * (the second principal curvature). @p r is the spatial radius.
+     */
+    inline double
+    interface_curvature(const Tensor<2, dim>  &grad_x_n,
+                        const double           n_r,
+                        const double           r,
+                        const CoordinateSystem coordinates)
+    {
+      double div = 0.;
+      for (unsigned int d = 0; d < dim; ++d)
+        div += grad_x_n[d][d];
+      if (coordinates == CoordinateSystem::axisymmetric)
+        div += n_r / r;
+      return -div;
+    }
+
+    /**
+     * Balanced continuum surface force sigma kappa grad phi [N/m^3]. With
+     * kappa constant it is the gradient of sigma kappa phi, which a
+     * pressure in the space of phi balances exactly: only the error of the
+     * curvature drives spurious currents.
+     */
+    template <typename Number>
+    Tensor<1, dim, Number>
+    curvature_force(const double                  kappa,
+                    const Tensor<1, dim, Number> &grad_phi,
+                    const double                  sigma)
+    {
+      Tensor<1, dim, Number> f;
+      for (unsigned int d = 0; d < dim; ++d)
+        f[d] = sigma * kappa * grad_phi[d];
+      return f;
     }
 
     /**

@@ -21,6 +21,7 @@
 #include <impinge/core/parameters.h>
 #include <impinge/postprocess/statistics.h>
 
+#include <array>
 #include <chrono>
 #include <fstream>
 #include <functional>
@@ -212,6 +213,19 @@ namespace impinge
     double
     phase_volume(const BlockVector &state) const;
 
+    // --- interface curvature (curvature.cc)
+    /**
+     * kappa_h of the old state for <Fluid/Surface force> = curvature, into
+     * the phase-field entries of curvature: the gradient of phi_n (spatial,
+     * on the geometry of u_n) is recovered at the nodes by a lumped L2
+     * projection over the fluid cells and normalised, n_r is set to zero on
+     * the axis, and kappa = -div n_h is projected the same way. Lumped
+     * projections keep it local and bounded; the curvature is that of the
+     * step's start, like the semi-implicit capillary stress.
+     */
+    void
+    compute_curvature();
+
     // --- assembly (assembly.cc)
     /** Assemble -R(x) into system_rhs and, if requested, J = dR/dx into
      * system_matrix, for the step t_old -> t_old + dt. Returns |R|. */
@@ -308,6 +322,10 @@ namespace impinge
     BlockVector current;    ///< ghosted x_{n+1} (Newton iterate)
     BlockVector old;        ///< ghosted x_n
     BlockVector owned_work; ///< owned scratch vector
+    /** Ghosted kappa_h [1/m] and nodal unit normal n_h = grad phi / |grad
+     * phi| [-] in the phase-field block (compute_curvature). */
+    BlockVector                  curvature;
+    std::array<BlockVector, dim> interface_normal;
 
     // Linear solver data.
     std::unique_ptr<BlockPreconditioner>   preconditioner;
