@@ -9,7 +9,8 @@
 // - the profile distance inverts the equilibrium profile; the curvature
 //   of the normal field of a circle (planar) and a sphere (axisymmetric,
 //   hoop term n_r / r) is 1/R and 2/R; the curvature force is
-//   sigma kappa grad phi;
+//   sigma kappa grad phi; the wall-normal part of a nodal gradient is
+//   removed along one wall and at a corner;
 // - the level-line pieces of a linear field on a triangle are exact, and
 //   the circle assembled from them has its length and area;
 // - the Newtonian stress has trace -3 p + 2 mu div v;
@@ -144,17 +145,26 @@ main(int argc, char **argv)
       interface_curvature(grad_n, n[0], x[0], CoordinateSystem::axisymmetric);
     const Tensor<1, dim> g = 7. * n;
     const Tensor<1, dim> f = curvature_force(kp, g, 0.5);
-    out << "profile distance inverts the profile: "
-        << (worst < 1e-12 ? "yes" : "NO") << ", curvature of a circle 1/R: "
-        << (std::abs(kp - 1. / R) < 1e-12 ? "yes" : "NO")
-        << ", of a sphere 2/R: "
-        << (std::abs(ka - 2. / R) < 1e-12 ? "yes" : "NO")
-        << ", force sigma kappa grad phi: "
-        << ((f - 0.5 * kp * g).norm() < 1e-12 ? "yes" : "NO")
-        << ", nodal normal of a unit gradient: "
-        << (std::abs(nodal_normal(g / 7., 1e-3).norm() - 1.) < 1e-6 ? "yes" :
-                                                                      "NO")
-        << std::endl;
+    out
+      << "profile distance inverts the profile: "
+      << (worst < 1e-12 ? "yes" : "NO") << ", curvature of a circle 1/R: "
+      << (std::abs(kp - 1. / R) < 1e-12 ? "yes" : "NO")
+      << ", of a sphere 2/R: " << (std::abs(ka - 2. / R) < 1e-12 ? "yes" : "NO")
+      << ", force sigma kappa grad phi: "
+      << ((f - 0.5 * kp * g).norm() < 1e-12 ? "yes" : "NO")
+      << ", wall part removed: "
+      << ((tangential_part(g, 2., 0., 0.) - Tensor<1, dim>({0., g[1]})).norm() <
+                1e-12 &&
+              (tangential_part(g, 0.5, 0.5, 0.5) -
+               0.5 * (g[0] - g[1]) * Tensor<1, dim>({1., -1.}))
+                  .norm() < 1e-12 &&
+              tangential_part(g, 1., 0., 1.).norm() == 0. ?
+            "yes" :
+            "NO")
+      << ", nodal normal of a unit gradient: "
+      << (std::abs(nodal_normal(g / 7., 1e-3).norm() - 1.) < 1e-6 ? "yes" :
+                                                                    "NO")
+      << std::endl;
   }
   {
     // Wall y = 0 below the fluid (outward normal -e_y): pressure p pushes

@@ -76,26 +76,58 @@ namespace impinge
     std::array<Vector<double>, dim> cell_gradient;
     for (auto &g : cell_gradient)
       g.reinit(n);
-    // Phase-field DoFs on the axis, where the normal has no radial part.
-    std::vector<types::global_dof_index> axis_dofs;
+    // Walls of the fluid (no-slip and slip boundaries, the axis among them,
+    // and the faces it shares with the solid): the 90 degree contact angle
+    // of the phase field, grad phi . nu = 0, makes the normal tangent to
+    // them. The sum of nu (x) nu over the wall faces at each node (xx, xy,
+    // yy), summed over the ranks, gives the directions to remove, two at a
+    // corner.
+    std::array<BlockVector, 3> wall;
+    for (auto &w : wall)
+      w.reinit(owned_partitioning, mpi_communicator);
+    std::array<Vector<double>, 3> cell_wall;
+    for (auto &w : cell_wall)
+      w.reinit(n);
+    const auto  &bc             = prm.boundary_conditions;
     const double axis_tolerance = 1e-10 * coarse_cell_edge;
+    const auto   is_wall        = [&](const auto &cell, const unsigned int f) {
+      if (!cell->at_boundary(f))
+        return Geometry::is_solid(cell->neighbor(f));
+      const auto face = cell->face(f);
+      const bool axis = axi && std::abs(face->vertex(0)[0]) < axis_tolerance &&
+                        std::abs(face->vertex(1)[0]) < axis_tolerance;
+      return axis || bc.fixed.count(face->boundary_id()) > 0 ||
+             bc.roller.count(face->boundary_id()) > 0;
+    };
 
     for (const auto &cell : dofs.active_cell_iterators())
-      if (cell->is_locally_owned())
+      if (cell->is_locally_owned() && !Geometry::is_solid(cell))
         {
           cell->get_dof_indices(local_dofs);
-          if (axi)
-            for (const auto v : cell->vertex_indices())
-              if (std::abs(cell->vertex(v)[0]) < axis_tolerance)
-                {
-                  for (const auto i : phi_local)
-                    if (std::abs(mapping.transform_unit_to_real_cell(
-                          cell, fe.unit_support_point(i))[0]) < axis_tolerance)
-                      axis_dofs.push_back(local_dofs[i]);
-                  break;
-                }
-          if (Geometry::is_solid(cell))
-            continue;
+          bool on_wall = false;
+          for (auto &w : cell_wall)
+            w = 0.;
+          for (const auto f : cell->face_indices())
+            if (is_wall(cell, f))
+              {
+                // Straight faces: nu from the edge (2-D).
+                const Tensor<1, dim> t =
+                  cell->face(f)->vertex(1) - cell->face(f)->vertex(0);
+                const Tensor<1, dim> nu{{t[1] / t.norm(), -t[0] / t.norm()}};
+                for (const auto i : phi_local)
+                  if (fe.has_support_on_face(i, f))
+                    {
+                      cell_wall[0][i] += nu[0] * nu[0];
+                      cell_wall[1][i] += nu[0] * nu[1];
+                      cell_wall[2][i] += nu[1] * nu[1];
+                    }
+                on_wall = true;
+              }
+          if (on_wall)
+            for (unsigned int k = 0; k < 3; ++k)
+              newton_constraints.distribute_local_to_global(cell_wall[k],
+                                                            local_dofs,
+                                                            wall[k]);
           fev.reinit(cell);
           evaluate_geometry();
           // The normal of phi is that of the signed distance of its
@@ -137,23 +169,25 @@ namespace impinge
     mass.compress(VectorOperation::add);
     for (auto &g : gradient)
       g.compress(VectorOperation::add);
+    for (auto &w : wall)
+      w.compress(VectorOperation::add);
 
     // The nodal normal, ghosted.
     types::global_dof_index offset = 0;
     for (unsigned int k = 0; k < b; ++k)
       offset += owned_partitioning[k].size();
-    // On the axis the radial part goes before normalising: the recovery
-    // there is one-sided, and n_z must stay a unit normal.
-    const IndexSet &owned_phi = owned_partitioning[b];
-    for (const auto i : axis_dofs)
-      if (owned_phi.is_element(i - offset))
-        gradient[0].block(b)(i - offset) = 0.;
+    // The wall-normal part goes before normalising: the recovery there is
+    // one-sided, and the tangential part must stay a unit normal.
     for (const auto i : owned_partitioning[b])
       if (mass.block(b)(i) > 0.)
         {
           Tensor<1, dim> G;
           for (unsigned int d = 0; d < dim; ++d)
             G[d] = gradient[d].block(b)(i) / mass.block(b)(i);
+          const double wxx = wall[0].block(b)(i), wxy = wall[1].block(b)(i),
+                       wyy = wall[2].block(b)(i);
+          if (wxx + wyy > 0.)
+            G = FluidKernels::tangential_part(G, wxx, wxy, wyy);
           const Tensor<1, dim> normal = FluidKernels::nodal_normal(G, delta);
           for (unsigned int d = 0; d < dim; ++d)
             gradient[d].block(b)(i) = normal[d];

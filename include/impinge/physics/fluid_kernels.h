@@ -178,6 +178,35 @@ namespace impinge
     }
 
     /**
+     * The part of @p G tangent to the walls at a node, given the sum
+     * W = sum nu (x) nu of the unit normals of its wall faces (W_xx, W_xy,
+     * W_yy): the component along each eigenvector of W whose eigenvalue is
+     * at least a tenth of the largest is removed, so one wall direction on
+     * a straight wall (however many faces) and both at a corner.
+     */
+    inline Tensor<1, dim>
+    tangential_part(const Tensor<1, dim> &G,
+                    const double          wxx,
+                    const double          wxy,
+                    const double          wyy)
+    {
+      const double mean = 0.5 * (wxx + wyy);
+      const double rad =
+        std::sqrt(0.25 * (wxx - wyy) * (wxx - wyy) + wxy * wxy);
+      const double lmax = mean + rad, lmin = mean - rad;
+      if (lmin >= 0.1 * lmax)
+        return Tensor<1, dim>();
+      // Eigenvector of lmax.
+      Tensor<1, dim> e;
+      if (std::abs(wxy) > 1e-14 * lmax)
+        e = Tensor<1, dim>({lmax - wyy, wxy});
+      else
+        e = wxx >= wyy ? Tensor<1, dim>({1., 0.}) : Tensor<1, dim>({0., 1.});
+      e /= e.norm();
+      return G - (G * e) * e;
+    }
+
+    /**
      * Total curvature kappa = -div n of the normal field n = grad phi /
      * |grad phi| (phi = 1 in the liquid, so that kappa > 0 for a drop):
      * the trace of the spatial gradient of n, plus n_r / r in axisymmetric
