@@ -479,6 +479,58 @@ namespace impinge
     }
 
     /**
+     * Capillary traction on a face that a fluid cell shares with the solid,
+     * for the curvature form: T n ds with the capillary stress T of the
+     * phase field that the body force uses. The curvature form is the
+     * stress form integrated by parts, -div T = -sigma kappa grad phi in
+     * the cells plus T n on the boundary; on walls the velocity is held and
+     * the term does nothing, but on the fluid-solid interface it is the
+     * pull of the contact line on the solid, which balances the Laplace
+     * pressure on the wetted area.
+     */
+    template <typename Number>
+    void
+    capillary_face_residual(const FEFaceValues<dim>         &fev,
+                            const std::vector<unsigned int> &component,
+                            const std::vector<Number>       &x,
+                            const std::vector<double>       &x_old,
+                            const StepContext               &ctx,
+                            const FluidContext              &fc,
+                            std::vector<Number>             &R)
+    {
+      using namespace FluidKernels;
+      const auto cs = ctx.coordinates;
+      for (unsigned int q = 0; q < fev.n_quadrature_points; ++q)
+        {
+          const Point<dim>         &X = fev.quadrature_point(q);
+          const double              w = fev.JxW(q) * geometric_weight(X, cs);
+          const PointFields<Number> now =
+            evaluate_fluid(fev, component, x, q, false);
+          const PointFields<double> was =
+            evaluate_fluid(fev, component, x_old, q, false);
+          const ALEGeometry<Number> g =
+            ale_geometry(now.grad_u, now.u[0], X[0], cs);
+          Tensor<1, dim, Number> nds =
+            spatial_gradient(g.Finv, fev.normal_vector(q));
+          nds *= g.J;
+          const Tensor<1, dim, Number> grad_x_phi =
+            fc.semi_implicit ? spatial_gradient(g.Finv, was.grad_phi) :
+                               spatial_gradient(g.Finv, now.grad_phi);
+          const Tensor<2, 3, Number> T =
+            capillary_stress(grad_x_phi, fc.sigma, fc.delta, cs);
+          for (unsigned int i = 0; i < x.size(); ++i)
+            if (component[i] < Layout::displacement)
+              {
+                const unsigned int d = component[i] - Layout::velocity;
+                Number             t = 0.;
+                for (unsigned int k = 0; k < dim; ++k)
+                  t += T[d][k] * nds[k];
+                R[i] += w * t * fev.shape_value(i, q);
+              }
+        }
+    }
+
+    /**
      * Residual of a solid cell (doc/formulation.md, eqs. (S4)-(S6)):
      * momentum rows tested with the velocity shape functions, kinematic rows
      * tested with the displacement shape functions. The pressure and phase
@@ -942,6 +994,15 @@ namespace impinge
                                 fc,
                                 cell_h,
                                 Rs);
+          if (!solid && fc.curvature && has_solid)
+            for (const auto f : cell->face_indices())
+              if (!cell->at_boundary(f) &&
+                  Geometry::is_solid(cell->neighbor(f)))
+                {
+                  ffev.reinit(cell, f);
+                  capillary_face_residual(
+                    ffev, component, xs, x_old, ctx, fc, Rs);
+                }
           for (const auto &[f, flag] : faces)
             {
               ffev.reinit(cell, f);
