@@ -76,12 +76,14 @@ namespace impinge
     std::array<Vector<double>, dim> cell_gradient;
     for (auto &g : cell_gradient)
       g.reinit(n);
-    // Walls of the fluid (no-slip and slip boundaries, the axis among them,
-    // and the faces it shares with the solid): the 90 degree contact angle
-    // of the phase field, grad phi . nu = 0, makes the normal tangent to
-    // them. The sum of nu (x) nu over the wall faces at each node (xx, xy,
-    // yy), summed over the ranks, gives the directions to remove, two at a
-    // corner.
+    // Walls of the fluid (no-slip and slip boundaries and the faces it
+    // shares with the solid): where the interface meets them, the 90 degree
+    // contact angle of the phase field, grad phi . nu = 0, makes the normal
+    // tangent to them; only there (0.01 < phi < 0.99 at the node), because
+    // the tail of a drop that does not touch a wall has its normal across
+    // the wall. On the axis symmetry gives n_r = 0 everywhere. The sum of
+    // nu (x) nu over the faces at each node (xx, xy, yy), summed over the
+    // ranks, gives the directions to remove, two at a corner.
     std::array<BlockVector, 3> wall;
     for (auto &w : wall)
       w.reinit(owned_partitioning, mpi_communicator);
@@ -90,14 +92,18 @@ namespace impinge
       w.reinit(n);
     const auto  &bc             = prm.boundary_conditions;
     const double axis_tolerance = 1e-10 * coarse_cell_edge;
-    const auto   is_wall        = [&](const auto &cell, const unsigned int f) {
+    // 0: not a wall, 1: wall, 2: axis.
+    const auto wall_kind = [&](const auto &cell, const unsigned int f) {
       if (!cell->at_boundary(f))
-        return Geometry::is_solid(cell->neighbor(f));
+        return Geometry::is_solid(cell->neighbor(f)) ? 1 : 0;
       const auto face = cell->face(f);
-      const bool axis = axi && std::abs(face->vertex(0)[0]) < axis_tolerance &&
-                        std::abs(face->vertex(1)[0]) < axis_tolerance;
-      return axis || bc.fixed.count(face->boundary_id()) > 0 ||
-             bc.roller.count(face->boundary_id()) > 0;
+      if (axi && std::abs(face->vertex(0)[0]) < axis_tolerance &&
+          std::abs(face->vertex(1)[0]) < axis_tolerance)
+        return 2;
+      return bc.fixed.count(face->boundary_id()) > 0 ||
+                 bc.roller.count(face->boundary_id()) > 0 ?
+               1 :
+               0;
     };
 
     for (const auto &cell : dofs.active_cell_iterators())
@@ -108,14 +114,16 @@ namespace impinge
           for (auto &w : cell_wall)
             w = 0.;
           for (const auto f : cell->face_indices())
-            if (is_wall(cell, f))
+            if (const int kind = wall_kind(cell, f); kind > 0)
               {
                 // Straight faces: nu from the edge (2-D).
                 const Tensor<1, dim> t =
                   cell->face(f)->vertex(1) - cell->face(f)->vertex(0);
                 const Tensor<1, dim> nu{{t[1] / t.norm(), -t[0] / t.norm()}};
                 for (const auto i : phi_local)
-                  if (fe.has_support_on_face(i, f))
+                  if (fe.has_support_on_face(i, f) &&
+                      (kind == 2 || (old(local_dofs[i]) > 0.01 &&
+                                     old(local_dofs[i]) < 0.99)))
                     {
                       cell_wall[0][i] += nu[0] * nu[0];
                       cell_wall[1][i] += nu[0] * nu[1];
