@@ -286,4 +286,31 @@ main(int argc, char **argv)
           << ", normal velocity continuous at the surface: "
           << (jump_max < 1e-6 ? "yes" : "NO") << std::endl;
     }
+
+  // Time-derivative weights: BDF2 with variable steps is exact for
+  // quadratics in t, backward Euler (no history) for linear ones.
+  {
+    const auto   y  = [](const double t) { return 1. + 3. * t - 2. * t * t; };
+    const auto   dy = [](const double t) { return 3. - 4. * t; };
+    double       error = 0.;
+    const double t1    = 0.7;
+    for (const auto &[dt, dt_old] : {std::make_pair(0.1, 0.1),
+                                     std::make_pair(0.1, 0.25),
+                                     std::make_pair(0.2, 0.05)})
+      {
+        const auto c = FluidKernels::time_derivative_weights(dt, dt_old);
+        error        = std::max(error,
+                         std::abs(c[0] * y(t1) + c[1] * y(t1 - dt) +
+                                  c[2] * y(t1 - dt - dt_old) - dy(t1)));
+      }
+    const auto   be = FluidKernels::time_derivative_weights(0.1, 0.);
+    const double lin =
+      std::abs(be[0] * 2. * t1 + be[1] * 2. * (t1 - 0.1) - 2.) +
+      std::abs(be[2]);
+    out << "time-derivative weights: BDF2 exact for quadratics (variable "
+           "steps): "
+        << (error < 1e-12 ? "yes" : "NO")
+        << ", backward Euler without history: " << (lin < 1e-12 ? "yes" : "NO")
+        << std::endl;
+  }
 }

@@ -18,6 +18,56 @@
 using namespace dealii;
 using namespace impinge;
 
+namespace
+{
+  void
+  check(const Simulator &sim, std::ostream &out)
+  {
+    // Largest deviations over the locally owned DoFs of each block.
+    const auto                          &x  = sim.solution();
+    double                               dv = 0., dp = 0., dphi = 0., umax = 0.;
+    double                               p_ref  = 0.;
+    bool                                 have_p = false;
+    const auto                          &fe     = sim.dof_handler().get_fe();
+    std::vector<types::global_dof_index> local(fe.n_dofs_per_cell());
+    for (const auto &cell : sim.dof_handler().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(local);
+          for (unsigned int i = 0; i < local.size(); ++i)
+            {
+              const unsigned int c     = fe.system_to_component_index(i).first;
+              const double       value = x(local[i]);
+              if (c < Layout::displacement)
+                dv = std::max(dv, std::abs(value - (c == 0 ? 1. : 0.5)));
+              else if (c < Layout::pressure)
+                umax = std::max(umax, std::abs(value));
+              else if (c == Layout::pressure)
+                {
+                  if (!have_p)
+                    p_ref = value, have_p = true;
+                  dp = std::max(dp, std::abs(value - p_ref));
+                }
+              else
+                dphi = std::max(dphi, std::abs(value - 1.));
+            }
+        }
+    dv   = Utilities::MPI::max(dv, MPI_COMM_WORLD);
+    dp   = Utilities::MPI::max(dp, MPI_COMM_WORLD);
+    dphi = Utilities::MPI::max(dphi, MPI_COMM_WORLD);
+    umax = Utilities::MPI::max(umax, MPI_COMM_WORLD);
+    out << "steps: " << sim.statistics().steps << std::endl;
+    out << "the mesh moved (max |u| > 0.01): " << (umax > 0.01 ? "yes" : "NO")
+        << std::endl;
+    out << "velocity uniform to 1e-10: " << (dv < 1e-10 ? "yes" : "NO")
+        << std::endl;
+    out << "pressure uniform to 1e-8: " << (dp < 1e-8 ? "yes" : "NO")
+        << std::endl;
+    out << "phase field uniform to 1e-10: " << (dphi < 1e-10 ? "yes" : "NO")
+        << std::endl;
+  }
+} // namespace
+
 int
 main(int argc, char **argv)
 {
@@ -73,52 +123,20 @@ subsection Output
   set Progress = false
 end
 )";
-  Parameters::All                  parameters;
-  ParameterHandler                 prm;
-  parameters.read_from_string(input, prm);
-  Simulator sim(parameters, MPI_COMM_WORLD);
-  sim.run();
-
-  // Largest deviations over the locally owned DoFs of each block.
-  const auto                          &x  = sim.solution();
-  double                               dv = 0., dp = 0., dphi = 0., umax = 0.;
-  double                               p_ref  = 0.;
-  bool                                 have_p = false;
-  const auto                          &fe     = sim.dof_handler().get_fe();
-  std::vector<types::global_dof_index> local(fe.n_dofs_per_cell());
-  for (const auto &cell : sim.dof_handler().active_cell_iterators())
-    if (cell->is_locally_owned())
-      {
-        cell->get_dof_indices(local);
-        for (unsigned int i = 0; i < local.size(); ++i)
-          {
-            const unsigned int c     = fe.system_to_component_index(i).first;
-            const double       value = x(local[i]);
-            if (c < Layout::displacement)
-              dv = std::max(dv, std::abs(value - (c == 0 ? 1. : 0.5)));
-            else if (c < Layout::pressure)
-              umax = std::max(umax, std::abs(value));
-            else if (c == Layout::pressure)
-              {
-                if (!have_p)
-                  p_ref = value, have_p = true;
-                dp = std::max(dp, std::abs(value - p_ref));
-              }
-            else
-              dphi = std::max(dphi, std::abs(value - 1.));
-          }
-      }
-  dv   = Utilities::MPI::max(dv, MPI_COMM_WORLD);
-  dp   = Utilities::MPI::max(dp, MPI_COMM_WORLD);
-  dphi = Utilities::MPI::max(dphi, MPI_COMM_WORLD);
-  umax = Utilities::MPI::max(umax, MPI_COMM_WORLD);
-  out << "steps: " << sim.statistics().steps << std::endl;
-  out << "the mesh moved (max |u| > 0.01): " << (umax > 0.01 ? "yes" : "NO")
-      << std::endl;
-  out << "velocity uniform to 1e-10: " << (dv < 1e-10 ? "yes" : "NO")
-      << std::endl;
-  out << "pressure uniform to 1e-8: " << (dp < 1e-8 ? "yes" : "NO")
-      << std::endl;
-  out << "phase field uniform to 1e-10: " << (dphi < 1e-10 ? "yes" : "NO")
-      << std::endl;
+  // Backward Euler, then BDF2 for the momentum and mesh velocity.
+  for (const bool bdf2 : {false, true})
+    {
+      std::string text = input;
+      if (bdf2)
+        text.replace(text.find("  set End time"),
+                     0,
+                     "  set Fluid scheme = BDF2\n");
+      Parameters::All  parameters;
+      ParameterHandler prm;
+      parameters.read_from_string(text, prm);
+      Simulator sim(parameters, MPI_COMM_WORLD);
+      sim.run();
+      out << (bdf2 ? "BDF2" : "backward Euler") << std::endl;
+      check(sim, out);
+    }
 }

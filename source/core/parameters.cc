@@ -438,6 +438,14 @@ namespace impinge
                         Patterns::Double(0.),
                         "Upper bound of the CFL-controlled step [s]; 0: "
                         "<Time step>.");
+      prm.declare_entry("Fluid scheme",
+                        "backward Euler",
+                        Patterns::Selection("backward Euler|BDF2"),
+                        "Time derivative of the fluid velocity and the mesh "
+                        "velocity: backward Euler (first order, damps) or "
+                        "BDF2 with variable-step weights (second order; the "
+                        "first step is backward Euler). The phase field "
+                        "stays backward Euler.");
       prm.leave_subsection();
     }
 
@@ -455,6 +463,7 @@ namespace impinge
       cfl               = prm.get_double("CFL number");
       minimum_time_step = prm.get_double("Minimum time step");
       maximum_time_step = prm.get_double("Maximum time step");
+      fluid_bdf2        = prm.get("Fluid scheme") == "BDF2";
       prm.leave_subsection();
       if (maximum_time_step == 0.)
         maximum_time_step = time_step;

@@ -37,8 +37,11 @@ namespace impinge
       bool             quasi_static;
       double           theta; ///< weight of the new time level
       double           dt;
-      double           rho, lambda, mu, c_p, c_s;
-      Tensor<1, dim>   gravity;
+      /** Weights of the fluid time derivative over x_{n+1}, x_n, x_{n-1}
+       * (FluidKernels::time_derivative_weights). */
+      std::array<double, 3> ddt;
+      double                rho, lambda, mu, c_p, c_s;
+      Tensor<1, dim>        gravity;
     };
 
     /** Data of one step that the fluid residual needs (doc/fluid.md). */
@@ -205,6 +208,20 @@ namespace impinge
       return g;
     }
 
+    /** c_0 y + c_1 y_n + c_2 y_{n-1} for the weights @p c of the step. */
+    template <typename Number>
+    Tensor<1, dim, Number>
+    time_derivative(const Tensor<1, dim, Number> &y,
+                    const Tensor<1, dim>         &y_old,
+                    const Tensor<1, dim>         &y_older,
+                    const std::array<double, 3>  &c)
+    {
+      Tensor<1, dim, Number> dy;
+      for (unsigned int d = 0; d < dim; ++d)
+        dy[d] = c[0] * y[d] + c[1] * y_old[d] + c[2] * y_older[d];
+      return dy;
+    }
+
     /**
      * Residual of a fluid cell (doc/fluid.md, eqs. (F1)-(F6)): ALE momentum
      * on the reference configuration with SUPG and grad-div terms and the
@@ -218,6 +235,7 @@ namespace impinge
                         const std::vector<unsigned int>   &component,
                         const std::vector<Number>         &x,
                         const std::vector<double>         &x_old,
+                        const std::vector<double>         &x_older,
                         const std::vector<Tensor<1, dim>> &body_force,
                         const std::vector<double>         &kappa,
                         const std::vector<Tensor<1, dim>> &nodal_normal,
@@ -251,6 +269,9 @@ namespace impinge
             evaluate_fluid(fev, component, x, q, fc.supg);
           const PointFields<double> was =
             evaluate_fluid(fev, component, x_old, q, false);
+          const PointFields<double> older =
+            ctx.ddt[2] != 0. ? evaluate(fev, component, x_older, q) :
+                               PointFields<double>();
 
           // Geometry at t_{n+1}, t_n and the midpoint.
           const ALEGeometry<Number> g =
@@ -264,10 +285,18 @@ namespace impinge
           const ALEGeometry<Number> g_mid = ale_geometry(
             grad_u_mid, Number(0.5 * (now.u[0] + was.u[0])), r, cs);
 
-          // Convective velocity a = v - w, w = du/dt.
-          Tensor<1, dim, Number> a;
+          // dv/dt and the convective velocity a = v - w, w = du/dt, of the
+          // momentum; the phase field keeps w = (u - u_n)/dt, with which its
+          // midpoint geometry conserves volume on a moving mesh.
+          const Tensor<1, dim, Number> dv_dt =
+            time_derivative(now.v, was.v, older.v, ctx.ddt);
+          Tensor<1, dim, Number> a =
+            time_derivative(now.u, was.u, older.u, ctx.ddt);
           for (unsigned int d = 0; d < dim; ++d)
-            a[d] = now.v[d] - (now.u[d] - was.u[d]) / dt;
+            a[d] = now.v[d] - a[d];
+          Tensor<1, dim, Number> a_phi;
+          for (unsigned int d = 0; d < dim; ++d)
+            a_phi[d] = now.v[d] - (now.u[d] - was.u[d]) / dt;
 
           const Number               rho = fc.density(now.phi);
           const Number               mu  = fc.viscosity(now.phi);
@@ -331,9 +360,8 @@ namespace impinge
                       if (d == 0)
                         lap -= now.v[0] / (r * r);
                     }
-                  r_m[d] = rho * ((now.v[d] - was.v[d]) / dt + conv) +
-                           grad_x_p[d] - mu * lap - strain -
-                           rho * ctx.gravity[d] - body_force[q][d] -
+                  r_m[d] = rho * (dv_dt[d] + conv) + grad_x_p[d] - mu * lap -
+                           strain - rho * ctx.gravity[d] - body_force[q][d] -
                            surface_force[d];
                 }
               speed = sqrt(a * a + 1e-30);
@@ -386,7 +414,7 @@ namespace impinge
                   Number conv = 0.;
                   for (unsigned int k = 0; k < dim; ++k)
                     conv += L[d][k] * a[k];
-                  m += rho * ((now.v[d] - was.v[d]) / dt + conv) * N;
+                  m += rho * (dv_dt[d] + conv) * N;
                   m -= (rho * ctx.gravity[d] + body_force[q][d] +
                         surface_force[d]) *
                        N;
@@ -412,9 +440,9 @@ namespace impinge
                 {
                   const Tensor<1, dim, Number> gm =
                     spatial_gradient(g_mid.Finv, G);
-                  R[i] +=
-                    w * ((g.J * now.phi - g_old.J * was.phi) / dt * N -
-                         g_mid.J * now.phi * (a * gm) + g_mid.J * (flux * gm));
+                  R[i] += w * ((g.J * now.phi - g_old.J * was.phi) / dt * N -
+                               g_mid.J * now.phi * (a_phi * gm) +
+                               g_mid.J * (flux * gm));
                 }
             }
         }
@@ -432,6 +460,7 @@ namespace impinge
                         const std::vector<unsigned int> &component,
                         const std::vector<Number>       &x,
                         const std::vector<double>       &x_old,
+                        const std::vector<double>       &x_older,
                         const bool                       open,
                         const StepContext               &ctx,
                         const FluidContext              &fc,
@@ -453,13 +482,23 @@ namespace impinge
           Tensor<1, dim, Number> nds =
             spatial_gradient(g.Finv, fev.normal_vector(q));
           nds *= g.J;
-          Tensor<1, dim, Number> a;
+          // Mesh velocity as in the cell: the momentum's (backflow) and the
+          // phase field's (its flux).
+          const PointFields<double> older =
+            ctx.ddt[2] != 0. ? evaluate(fev, component, x_older, q) :
+                               PointFields<double>();
+          Tensor<1, dim, Number> a =
+            time_derivative(now.u, was.u, older.u, ctx.ddt);
           for (unsigned int d = 0; d < dim; ++d)
-            a[d] = now.v[d] - (now.u[d] - was.u[d]) / ctx.dt;
-          const Number flow   = a * nds;
+            a[d] = now.v[d] - a[d];
+          Tensor<1, dim, Number> a_phi;
+          for (unsigned int d = 0; d < dim; ++d)
+            a_phi[d] = now.v[d] - (now.u[d] - was.u[d]) / ctx.dt;
+          const Number flow   = a_phi * nds;
           const Number phi_b  = flow > 0. ? now.phi : Number(fc.phi_inflow);
           const Number rho    = fc.density(now.phi);
-          const Number inflow = flow < 0. ? flow : Number(0.);
+          const Number a_n    = a * nds;
+          const Number inflow = a_n < 0. ? a_n : Number(0.);
           for (unsigned int i = 0; i < x.size(); ++i)
             {
               const unsigned int c = component[i];
@@ -800,9 +839,13 @@ namespace impinge
 
 
     StepContext
-    make_context(const Parameters::All &prm, const double dt)
+    make_context(const Parameters::All &prm,
+                 const double           dt,
+                 const double           dt_old)
     {
       StepContext c;
+      c.ddt = FluidKernels::time_derivative_weights(
+        dt, prm.time_stepping.fluid_bdf2 ? dt_old : 0.);
       c.coordinates  = prm.geometry.coordinate_system;
       c.scheme       = prm.time_stepping.scheme;
       c.quasi_static = prm.time_stepping.quasi_static;
@@ -860,7 +903,7 @@ namespace impinge
     TimerOutput::Scope t(timer,
                          with_matrix ? "assembly (Jacobian)" :
                                        "assembly (residual)");
-    const StepContext  ctx = make_context(prm, dt);
+    const StepContext  ctx = make_context(prm, dt, previous_dt);
     const FluidContext fc  = make_fluid_context(
       prm, dt, interface_thickness, mobility, coarse_cell_edge);
     const auto &bc                = prm.boundary_conditions;
@@ -927,7 +970,7 @@ namespace impinge
     std::vector<types::global_dof_index> p_dofs(np);
 
     std::vector<types::global_dof_index> local_dofs(n);
-    std::vector<double>                  x(n), x_old(n);
+    std::vector<double>                  x(n), x_old(n), x_older(n);
     Vector<double>                       cell_rhs(n);
     FullMatrix<double>                   cell_matrix(n, n);
     std::vector<double>                  R(n);
@@ -949,6 +992,9 @@ namespace impinge
             x[i]     = current(local_dofs[i]);
             x_old[i] = old(local_dofs[i]);
           }
+        if (!solid && ctx.ddt[2] != 0.)
+          for (unsigned int i = 0; i < n; ++i)
+            x_older[i] = older(local_dofs[i]);
         weighted_values(body_force.get(),
                         cv.get_quadrature_points(),
                         current_time,
@@ -987,6 +1033,7 @@ namespace impinge
                                 component,
                                 xs,
                                 x_old,
+                                x_older,
                                 body,
                                 kappa,
                                 nodal_normal,
@@ -1008,7 +1055,7 @@ namespace impinge
               ffev.reinit(cell, f);
               if (!solid)
                 fluid_face_residual(
-                  ffev, component, xs, x_old, flag, ctx, fc, Rs);
+                  ffev, component, xs, x_old, x_older, flag, ctx, fc, Rs);
               else
                 {
                   if (!flag)
@@ -1170,7 +1217,7 @@ namespace impinge
                                       double      &external_power,
                                       double      &absorbed_power) const
   {
-    const StepContext                ctx = make_context(prm, dt);
+    const StepContext                ctx = make_context(prm, dt, previous_dt);
     const auto                      &bc  = prm.boundary_conditions;
     const QGauss<dim>                quadrature(fe.degree + 1);
     const QGauss<dim - 1>            face_quadrature(fe.degree + 1);

@@ -3,6 +3,8 @@
 #include <deal.II/distributed/grid_refinement.h>
 #include <deal.II/distributed/solution_transfer.h>
 
+#include <deal.II/dofs/dof_tools.h>
+
 #include <deal.II/fe/fe_values.h>
 
 #include <deal.II/numerics/error_estimator.h>
@@ -176,18 +178,38 @@ namespace impinge
 
     const StepQuantities before = compute_step_quantities();
 
-    // The only time level that must survive is the current (= old) state.
+    // The time levels that survive: the current (= old) state, and x_{n-1}
+    // when the BDF2 fluid scheme has a history.
+    const bool history = prm.time_stepping.fluid_bdf2 && previous_dt > 0.;
     parallel::distributed::SolutionTransfer<dim, BlockVector> transfer(dofs);
     triangulation.prepare_coarsening_and_refinement();
-    transfer.prepare_for_coarsening_and_refinement(current);
+    std::vector<const BlockVector *> levels{&current};
+    if (history)
+      levels.push_back(&older);
+    transfer.prepare_for_coarsening_and_refinement(levels);
     triangulation.execute_coarsening_and_refinement();
 
     setup_dofs();
-    transfer.interpolate(owned_work);
+    BlockVector older_owned;
+    if (history)
+      older_owned.reinit(owned_partitioning, mpi_communicator);
+    std::vector<BlockVector *> interpolated{&owned_work};
+    if (history)
+      interpolated.push_back(&older_owned);
+    transfer.interpolate(interpolated);
     // Hanging nodes and the boundary values of the current time.
     constraints.distribute(owned_work);
     current = owned_work;
     old     = owned_work;
+    if (history)
+      {
+        // Hanging nodes only: the boundary values are those of t_{n-1}.
+        AffineConstraints<double> hanging(locally_relevant);
+        DoFTools::make_hanging_node_constraints(dofs, hanging);
+        hanging.close();
+        hanging.distribute(older_owned);
+        older = older_owned;
+      }
 
     const StepQuantities after = compute_step_quantities();
     stats.adaptation_energy += after.kinetic_energy + after.elastic_energy -

@@ -226,6 +226,8 @@ namespace impinge
     owned_work.reinit(owned_partitioning, mpi_communicator);
     current.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
     old.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
+    if (prm.time_stepping.fluid_bdf2)
+      older.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
     curvature.reinit(owned_partitioning,
                      relevant_partitioning,
                      mpi_communicator);
@@ -545,6 +547,7 @@ namespace impinge
                 ExcMessage("The projection of the initial velocity onto "
                            "divergence-free fields did not converge."));
     current_time                             = 0.;
+    previous_dt                              = 0.;
     reference_residual                       = 0.;
     owned_work                               = current;
     owned_work.block(Layout::pressure_block) = 0.;
@@ -626,6 +629,11 @@ namespace impinge
 
     if (stats.steps == 0)
       stats.first_step_residuals = residuals;
+    if (prm.time_stepping.fluid_bdf2)
+      {
+        older       = old;
+        previous_dt = dt;
+      }
     current_time = t_new;
     old          = current;
     return true;

@@ -206,6 +206,9 @@ namespace impinge
       double cfl               = 0.;
       double minimum_time_step = 0.; ///< [s], CFL control
       double maximum_time_step = 0.; ///< [s], CFL control; 0: Time step
+      /** Fluid momentum and mesh velocity by BDF2 (variable step) instead of
+       * backward Euler; the phase field stays backward Euler. */
+      bool fluid_bdf2 = false;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

@@ -30,6 +30,24 @@ namespace impinge
     template <typename NA, typename NB>
     using Promote = std::conditional_t<std::is_same_v<NA, double>, NB, NA>;
 
+    /**
+     * Weights (c_0, c_1, c_2) of the time derivative
+     * dy/dt(t_{n+1}) = c_0 y_{n+1} + c_1 y_n + c_2 y_{n-1}: BDF2 with the
+     * variable-step weights for dt = t_{n+1} - t_n and @p dt_old =
+     * t_n - t_{n-1}, exact for quadratics in t; backward Euler
+     * (1/dt, -1/dt, 0) when @p dt_old is 0 (no history).
+     */
+    inline std::array<double, 3>
+    time_derivative_weights(const double dt, const double dt_old)
+    {
+      if (dt_old <= 0.)
+        return {{1. / dt, -1. / dt, 0.}};
+      const double omega = dt / dt_old;
+      return {{(1. + 2. * omega) / ((1. + omega) * dt),
+               -(1. + omega) / dt,
+               omega * omega / ((1. + omega) * dt)}};
+    }
+
     /** Inverse of the block-diagonal 3x3 F (2x2 block plus F_tt). */
     template <typename Number>
     Tensor<2, 3, Number>

@@ -321,6 +321,7 @@ namespace impinge
     BlockVector system_rhs;
     BlockVector current;    ///< ghosted x_{n+1} (Newton iterate)
     BlockVector old;        ///< ghosted x_n
+    BlockVector older;      ///< ghosted x_{n-1}, BDF2 fluid scheme only
     BlockVector owned_work; ///< owned scratch vector
     /** Ghosted kappa_h [1/m] and nodal unit normal n_h = grad phi / |grad
      * phi| [-] in the phase-field block (compute_curvature). */
@@ -379,6 +380,7 @@ namespace impinge
 
     double       current_time     = 0.;
     double       current_dt       = 0.;
+    double       previous_dt      = 0.; ///< t_n - t_{n-1}; 0: no history
     unsigned int step_number      = 0;
     unsigned int output_count     = 0;
     double       next_output_time = 0.;
