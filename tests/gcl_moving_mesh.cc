@@ -128,9 +128,7 @@ end
     {
       std::string text = input;
       if (bdf2)
-        text.replace(text.find("  set End time"),
-                     0,
-                     "  set Fluid scheme = BDF2\n");
+        text.replace(text.find("  set End time"), 0, "  set Scheme = BDF2\n");
       Parameters::All  parameters;
       ParameterHandler prm;
       parameters.read_from_string(text, prm);

@@ -393,12 +393,17 @@ namespace impinge
       prm.enter_subsection("Time stepping");
       prm.declare_entry("Scheme",
                         "energy conserving",
-                        Patterns::Selection("energy conserving|theta"),
+                        Patterns::Selection("energy conserving|theta|BDF2"),
                         "energy conserving: midpoint rule with the SVK stress "
                         "F_{n+1/2} (S_n + S_{n+1})/2, conserves the discrete "
                         "energy exactly (doc/formulation.md, eq. (S7)); theta: "
                         "theta-weighted stresses and kinematics, dissipative "
-                        "for theta > 1/2.");
+                        "for theta > 1/2. With both, the fluid is backward "
+                        "Euler. BDF2: fluid, mesh velocity and solid by the "
+                        "variable-step BDF2 formula, all terms at t_{n+1} "
+                        "(second order, A-stable, mildly dissipative; the "
+                        "first step is backward Euler); the phase field "
+                        "stays backward Euler.");
       prm.declare_entry("Theta",
                         "0.5",
                         Patterns::Double(0.5, 1.),
@@ -438,14 +443,6 @@ namespace impinge
                         Patterns::Double(0.),
                         "Upper bound of the CFL-controlled step [s]; 0: "
                         "<Time step>.");
-      prm.declare_entry("Fluid scheme",
-                        "backward Euler",
-                        Patterns::Selection("backward Euler|BDF2"),
-                        "Time derivative of the fluid velocity and the mesh "
-                        "velocity: backward Euler (first order, damps) or "
-                        "BDF2 with variable-step weights (second order; the "
-                        "first step is backward Euler). The phase field "
-                        "stays backward Euler.");
       prm.leave_subsection();
     }
 
@@ -453,17 +450,18 @@ namespace impinge
     TimeStepping::parse_parameters(ParameterHandler &prm)
     {
       prm.enter_subsection("Time stepping");
-      scheme            = prm.get("Scheme") == "theta" ? TimeScheme::theta :
-                                                         TimeScheme::energy_conserving;
-      theta             = prm.get_double("Theta");
-      time_step         = prm.get_double("Time step");
-      end_time          = prm.get_double("End time");
-      max_steps         = prm.get_integer("Maximum number of steps");
-      quasi_static      = prm.get_bool("Quasi-static");
-      cfl               = prm.get_double("CFL number");
-      minimum_time_step = prm.get_double("Minimum time step");
-      maximum_time_step = prm.get_double("Maximum time step");
-      fluid_bdf2        = prm.get("Fluid scheme") == "BDF2";
+      const std::string s = prm.get("Scheme");
+      scheme              = s == "theta" ? TimeScheme::theta :
+                            s == "BDF2"  ? TimeScheme::bdf2 :
+                                           TimeScheme::energy_conserving;
+      theta               = prm.get_double("Theta");
+      time_step           = prm.get_double("Time step");
+      end_time            = prm.get_double("End time");
+      max_steps           = prm.get_integer("Maximum number of steps");
+      quasi_static        = prm.get_bool("Quasi-static");
+      cfl                 = prm.get_double("CFL number");
+      minimum_time_step   = prm.get_double("Minimum time step");
+      maximum_time_step   = prm.get_double("Maximum time step");
       prm.leave_subsection();
       if (maximum_time_step == 0.)
         maximum_time_step = time_step;

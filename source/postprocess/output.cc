@@ -36,6 +36,25 @@ namespace impinge
       std::snprintf(buf, sizeof(buf), "%.*e", digits, x);
       return buf;
     }
+
+    /** The phase-field component of a vector under another name: kappa_h
+     * of the curvature form lives in the phase-field block. */
+    class PhaseFieldComponent : public DataPostprocessorScalar<dim>
+    {
+    public:
+      explicit PhaseFieldComponent(const std::string &name)
+        : DataPostprocessorScalar<dim>(name, update_values)
+      {}
+      void
+      evaluate_vector_field(
+        const DataPostprocessorInputs::Vector<dim> &inputs,
+        std::vector<Vector<double>> &computed_quantities) const override
+      {
+        for (unsigned int q = 0; q < computed_quantities.size(); ++q)
+          computed_quantities[q](0) =
+            inputs.solution_values[q](Layout::phase_field);
+      }
+    };
   } // namespace
 
   StepQuantities
@@ -605,6 +624,10 @@ namespace impinge
     FluidPostprocessor fluid(prm);
     if (has_fluid)
       data_out.add_data_vector(current, fluid);
+    // kappa_h [1/m] that the last step used (computed from phi_n).
+    const PhaseFieldComponent curvature_field("curvature");
+    if (has_fluid && prm.fluid.curvature_form())
+      data_out.add_data_vector(curvature, curvature_field);
 
     Vector<float> material(triangulation.n_active_cells()),
       partition(triangulation.n_active_cells());

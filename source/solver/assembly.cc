@@ -37,8 +37,10 @@ namespace impinge
       bool             quasi_static;
       double           theta; ///< weight of the new time level
       double           dt;
-      /** Weights of the fluid time derivative over x_{n+1}, x_n, x_{n-1}
-       * (FluidKernels::time_derivative_weights). */
+      /** BDF2 with a history x_{n-1}: the time derivatives use the weights
+       * ddt over x_{n+1}, x_n, x_{n-1} (FluidKernels::
+       * time_derivative_weights); otherwise (y - y_n) / dt. */
+      bool                  bdf2;
       std::array<double, 3> ddt;
       double                rho, lambda, mu, c_p, c_s;
       Tensor<1, dim>        gravity;
@@ -208,17 +210,21 @@ namespace impinge
       return g;
     }
 
-    /** c_0 y + c_1 y_n + c_2 y_{n-1} for the weights @p c of the step. */
+    /** dy/dt at t_{n+1}: BDF2 c_0 y + c_1 y_n + c_2 y_{n-1} with the
+     * weights of the step, or backward Euler (y - y_n) / dt. */
     template <typename Number>
     Tensor<1, dim, Number>
     time_derivative(const Tensor<1, dim, Number> &y,
                     const Tensor<1, dim>         &y_old,
                     const Tensor<1, dim>         &y_older,
-                    const std::array<double, 3>  &c)
+                    const StepContext            &ctx)
     {
       Tensor<1, dim, Number> dy;
+      const auto            &c = ctx.ddt;
       for (unsigned int d = 0; d < dim; ++d)
-        dy[d] = c[0] * y[d] + c[1] * y_old[d] + c[2] * y_older[d];
+        dy[d] = ctx.bdf2 ?
+                  Number(c[0] * y[d] + c[1] * y_old[d] + c[2] * y_older[d]) :
+                  Number((y[d] - y_old[d]) / ctx.dt);
       return dy;
     }
 
@@ -270,8 +276,8 @@ namespace impinge
           const PointFields<double> was =
             evaluate_fluid(fev, component, x_old, q, false);
           const PointFields<double> older =
-            ctx.ddt[2] != 0. ? evaluate(fev, component, x_older, q) :
-                               PointFields<double>();
+            ctx.bdf2 ? evaluate(fev, component, x_older, q) :
+                       PointFields<double>();
 
           // Geometry at t_{n+1}, t_n and the midpoint.
           const ALEGeometry<Number> g =
@@ -289,9 +295,9 @@ namespace impinge
           // momentum; the phase field keeps w = (u - u_n)/dt, with which its
           // midpoint geometry conserves volume on a moving mesh.
           const Tensor<1, dim, Number> dv_dt =
-            time_derivative(now.v, was.v, older.v, ctx.ddt);
+            time_derivative(now.v, was.v, older.v, ctx);
           Tensor<1, dim, Number> a =
-            time_derivative(now.u, was.u, older.u, ctx.ddt);
+            time_derivative(now.u, was.u, older.u, ctx);
           for (unsigned int d = 0; d < dim; ++d)
             a[d] = now.v[d] - a[d];
           Tensor<1, dim, Number> a_phi;
@@ -485,10 +491,10 @@ namespace impinge
           // Mesh velocity as in the cell: the momentum's (backflow) and the
           // phase field's (its flux).
           const PointFields<double> older =
-            ctx.ddt[2] != 0. ? evaluate(fev, component, x_older, q) :
-                               PointFields<double>();
+            ctx.bdf2 ? evaluate(fev, component, x_older, q) :
+                       PointFields<double>();
           Tensor<1, dim, Number> a =
-            time_derivative(now.u, was.u, older.u, ctx.ddt);
+            time_derivative(now.u, was.u, older.u, ctx);
           for (unsigned int d = 0; d < dim; ++d)
             a[d] = now.v[d] - a[d];
           Tensor<1, dim, Number> a_phi;
@@ -583,6 +589,7 @@ namespace impinge
                         const std::vector<unsigned int>   &component,
                         const std::vector<Number>         &x,
                         const std::vector<double>         &x_old,
+                        const std::vector<double>         &x_older,
                         const std::vector<Tensor<1, dim>> &body_force,
                         const StepContext                 &ctx,
                         std::vector<Number>               &R)
@@ -601,6 +608,13 @@ namespace impinge
 
           const PointFields<Number> now = evaluate(fev, component, x, q);
           const PointFields<double> was = evaluate(fev, component, x_old, q);
+          const PointFields<double> older =
+            ctx.bdf2 ? evaluate(fev, component, x_older, q) :
+                       PointFields<double>();
+          const Tensor<1, dim, Number> dv_dt =
+            time_derivative(now.v, was.v, older.v, ctx);
+          const Tensor<1, dim, Number> du_dt =
+            time_derivative(now.u, was.u, older.u, ctx);
 
           const Tensor<2, 3, Number> F = deformation_gradient(
             lifted_gradient(now.grad_u, now.u[0], r, ctx.coordinates));
@@ -637,15 +651,14 @@ namespace impinge
                   if (axi && d == 0)
                     m += P[2][2] * (N / r);
                   if (!ctx.quasi_static)
-                    m += ctx.rho * (now.v[d] - was.v[d]) / ctx.dt * N;
+                    m += ctx.rho * dv_dt[d] * N;
                   m -= b[d] * N;
                   R[i] += w * m;
                 }
               else if (c < Layout::pressure)
                 {
                   const unsigned int d = c - Layout::displacement;
-                  R[i] += w * ctx.rho *
-                          ((now.u[d] - was.u[d]) / ctx.dt - v_eff[d]) * N;
+                  R[i] += w * ctx.rho * (du_dt[d] - v_eff[d]) * N;
                 }
             }
         }
@@ -820,7 +833,7 @@ namespace impinge
       c.mu_g            = f.gas_viscosity;
       c.sigma           = f.surface_tension;
       c.semi_implicit   = f.semi_implicit_surface_tension;
-      c.curvature       = f.curvature_surface_force && f.surface_tension > 0.;
+      c.curvature       = f.curvature_form();
       c.epsilon         = epsilon;
       c.gamma           = gamma;
       c.delta           = 1e-3 / epsilon;
@@ -844,15 +857,12 @@ namespace impinge
                  const double           dt_old)
     {
       StepContext c;
-      c.ddt = FluidKernels::time_derivative_weights(
-        dt, prm.time_stepping.fluid_bdf2 ? dt_old : 0.);
+      c.bdf2 = prm.time_stepping.scheme == TimeScheme::bdf2 && dt_old > 0.;
+      c.ddt  = FluidKernels::time_derivative_weights(dt, c.bdf2 ? dt_old : 0.);
       c.coordinates  = prm.geometry.coordinate_system;
       c.scheme       = prm.time_stepping.scheme;
       c.quasi_static = prm.time_stepping.quasi_static;
-      c.theta        = c.quasi_static ? 1. :
-                       c.scheme == TimeScheme::energy_conserving ?
-                                        0.5 :
-                                        prm.time_stepping.theta;
+      c.theta        = prm.time_stepping.implicit_weight();
       c.dt           = dt;
       c.rho          = prm.solid.density;
       c.lambda       = prm.solid.lambda();
@@ -992,7 +1002,7 @@ namespace impinge
             x[i]     = current(local_dofs[i]);
             x_old[i] = old(local_dofs[i]);
           }
-        if (!solid && ctx.ddt[2] != 0.)
+        if (ctx.bdf2)
           for (unsigned int i = 0; i < n; ++i)
             x_older[i] = older(local_dofs[i]);
         weighted_values(body_force.get(),
@@ -1027,7 +1037,8 @@ namespace impinge
         // type: double for residual-only passes, AD numbers for the Jacobian.
         const auto cell_residual = [&](const auto &xs, auto &Rs) {
           if (solid)
-            solid_cell_residual(fev, component, xs, x_old, body, ctx, Rs);
+            solid_cell_residual(
+              fev, component, xs, x_old, x_older, body, ctx, Rs);
           else
             fluid_cell_residual(fluid_fev,
                                 component,

@@ -401,11 +401,7 @@ namespace impinge
         return 0;
       }
 
-    const double theta =
-      prm.time_stepping.quasi_static ? 1. :
-      prm.time_stepping.scheme == TimeScheme::energy_conserving ?
-                                       0.5 :
-                                       prm.time_stepping.theta;
+    const double theta = prm.time_stepping.implicit_weight();
     if (!preconditioner_is_current)
       {
         TimerOutput::Scope t2(timer, "preconditioner setup");

@@ -180,7 +180,8 @@ namespace impinge
 
     // The time levels that survive: the current (= old) state, and x_{n-1}
     // when the BDF2 fluid scheme has a history.
-    const bool history = prm.time_stepping.fluid_bdf2 && previous_dt > 0.;
+    const bool history =
+      prm.time_stepping.scheme == TimeScheme::bdf2 && previous_dt > 0.;
     parallel::distributed::SolutionTransfer<dim, BlockVector> transfer(dofs);
     triangulation.prepare_coarsening_and_refinement();
     std::vector<const BlockVector *> levels{&current};

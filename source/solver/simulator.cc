@@ -226,7 +226,7 @@ namespace impinge
     owned_work.reinit(owned_partitioning, mpi_communicator);
     current.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
     old.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
-    if (prm.time_stepping.fluid_bdf2)
+    if (prm.time_stepping.scheme == TimeScheme::bdf2)
       older.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
     curvature.reinit(owned_partitioning,
                      relevant_partitioning,
@@ -571,8 +571,7 @@ namespace impinge
     // values of t_new (increment_constraints).
     make_constraints(t_new, current_time);
     current = old;
-    if (has_fluid && prm.fluid.curvature_surface_force &&
-        prm.fluid.surface_tension > 0.)
+    if (has_fluid && prm.fluid.curvature_form())
       compute_curvature();
 
     newton_iterations   = 0;
@@ -629,7 +628,7 @@ namespace impinge
 
     if (stats.steps == 0)
       stats.first_step_residuals = residuals;
-    if (prm.time_stepping.fluid_bdf2)
+    if (prm.time_stepping.scheme == TimeScheme::bdf2)
       {
         older       = old;
         previous_dt = dt;

@@ -157,6 +157,13 @@ namespace impinge
        * constant kappa_h the force is the gradient of sigma kappa_h phi,
        * which the pressure space holds). */
       bool curvature_surface_force = false;
+      /** The curvature form is in use: chosen, and a surface tension to
+       * act. */
+      bool
+      curvature_form() const
+      {
+        return curvature_surface_force && surface_tension > 0.;
+      }
       /** epsilon of the phi profile 1/(1 + exp(d/epsilon)) [m]; 0: the
        * factor below times the finest cell edge. */
       double interface_thickness        = 0.;
@@ -206,9 +213,17 @@ namespace impinge
       double cfl               = 0.;
       double minimum_time_step = 0.; ///< [s], CFL control
       double maximum_time_step = 0.; ///< [s], CFL control; 0: Time step
-      /** Fluid momentum and mesh velocity by BDF2 (variable step) instead of
-       * backward Euler; the phase field stays backward Euler. */
-      bool fluid_bdf2 = false;
+
+      /** Weight of t_{n+1} in the solid's stresses, kinematics and loads:
+       * 1 for quasi-static steps and BDF2, 1/2 for the energy-conserving
+       * midpoint rule, theta for the theta scheme. */
+      double
+      implicit_weight() const
+      {
+        return quasi_static || scheme == TimeScheme::bdf2 ? 1. :
+               scheme == TimeScheme::energy_conserving    ? 0.5 :
+                                                            theta;
+      }
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

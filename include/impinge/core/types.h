@@ -20,8 +20,9 @@ namespace impinge
 
   enum class TimeScheme
   {
-    theta,            ///< theta scheme on stresses and kinematics
-    energy_conserving ///< midpoint rule with the averaged SVK stress
+    theta,             ///< theta scheme on stresses and kinematics
+    energy_conserving, ///< midpoint rule with the averaged SVK stress
+    bdf2 ///< variable-step BDF2 for fluid and solid, all terms at t_{n+1}
   };
 
   /** Material ids of the layout. */
