@@ -120,6 +120,31 @@ namespace impinge
           else if (coarsen_elsewhere && level > rp.min_level)
             cell->set_coarsen_flag();
         }
+
+    // Where the band meets the solid, the solid cells under it go to the
+    // same level: phi is continuous across the fluid-solid faces, so a
+    // coarser solid cell would make the fluid's nodes on its face hanging
+    // and the contact line only as fine as the solid (linear phi along the
+    // coarse face, and a curvature that is wrong there).
+    if (has_solid)
+      {
+        std::vector<char> vertex_marked(triangulation.n_vertices(), 0);
+        for (const auto &cell : triangulation.active_cell_iterators())
+          if (!cell->is_artificial() && marked[cell->active_cell_index()])
+            for (const auto v : cell->vertex_indices())
+              vertex_marked[cell->vertex_index(v)] = 1;
+        for (const auto &cell : triangulation.active_cell_iterators())
+          if (cell->is_locally_owned() && Geometry::is_solid(cell))
+            for (const auto v : cell->vertex_indices())
+              if (vertex_marked[cell->vertex_index(v)])
+                {
+                  cell->clear_coarsen_flag();
+                  if (static_cast<unsigned int>(cell->level()) <
+                      rp.interface_level)
+                    cell->set_refine_flag();
+                  break;
+                }
+      }
   }
 
   void
