@@ -166,6 +166,18 @@ namespace impinge
                       load_dof[k] |= LoadDof::interface;
                   }
               }
+            // The DoFs on fluid-solid faces from both sides: a hanging node
+            // of the finer side belongs to its cells only, and its residual
+            // carries part of the traction.
+            for (const auto f : cell->face_indices())
+              if (!cell->at_boundary(f) &&
+                  Geometry::is_solid(cell->neighbor(f)) != solid)
+                {
+                  cell->face(f)->get_dof_indices(face_dofs);
+                  for (const auto i : face_dofs)
+                    load_dof[locally_relevant.index_within_set(i)] |=
+                      LoadDof::interface;
+                }
             for (const auto f : cell->face_indices())
               if (cell->at_boundary(f))
                 {
