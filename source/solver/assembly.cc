@@ -526,7 +526,8 @@ namespace impinge
     /**
      * Capillary traction on a face that a fluid cell shares with the solid,
      * for the curvature form: T n ds with the capillary stress T of the
-     * phase field that the body force uses. The curvature form is the
+     * phase field that the body force uses, under the contact-angle
+     * condition (sigma |grad_t phi| n, see below). The curvature form is the
      * stress form integrated by parts, -div T = -sigma kappa grad phi in
      * the cells plus T n on the boundary; on walls the velocity is held and
      * the term does nothing, but on the fluid-solid interface it is the
@@ -544,6 +545,7 @@ namespace impinge
                             std::vector<Number>             &R)
     {
       using namespace FluidKernels;
+      using std::sqrt;
       const auto cs = ctx.coordinates;
       for (unsigned int q = 0; q < fev.n_quadrature_points; ++q)
         {
@@ -561,15 +563,31 @@ namespace impinge
           const Tensor<1, dim, Number> grad_x_phi =
             fc.semi_implicit ? spatial_gradient(g.Finv, was.grad_phi) :
                                spatial_gradient(g.Finv, now.grad_phi);
-          const Tensor<2, 3, Number> T =
-            capillary_stress(grad_x_phi, fc.sigma, fc.delta, cs);
+          // The 90 degree contact angle makes grad phi tangent to the
+          // substrate, and T n = sigma |grad phi| n: the pull of the
+          // contact line, normal to the face. It is evaluated with the
+          // tangential part g_t of the face gradient, whose normal part is
+          // the one-sided difference of the adjacent cell, not the
+          // contact-angle condition (with g itself, T n = sigma (|g| n -
+          // g (g.n)/|g|) pulled 1.5 % less than sigma 2 pi R on the
+          // sessile drop), and as |g_t|_delta - delta, without the
+          // isotropic sigma delta I that the regularised |grad phi|_delta
+          // leaves where phi is flat: divergence-free in the cells, where
+          // the curvature form has no such term, it would load the whole
+          // face with sigma delta.
+          Tensor<1, dim, Number> n_hat = nds;
+          n_hat /= sqrt(nds * nds);
+          Tensor<1, dim, Number> g_t = grad_x_phi;
+          const Number           g_n = grad_x_phi * n_hat;
+          for (unsigned int k = 0; k < dim; ++k)
+            g_t[k] -= g_n * n_hat[k];
+          const Number pull =
+            fc.sigma * (sqrt(g_t * g_t + fc.delta * fc.delta) - fc.delta);
           for (unsigned int i = 0; i < x.size(); ++i)
             if (component[i] < Layout::displacement)
               {
                 const unsigned int d = component[i] - Layout::velocity;
-                Number             t = 0.;
-                for (unsigned int k = 0; k < dim; ++k)
-                  t += T[d][k] * nds[k];
+                const Number       t = pull * nds[d];
                 R[i] += w * t * fev.shape_value(i, q);
               }
         }
