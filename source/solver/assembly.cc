@@ -570,11 +570,12 @@ namespace impinge
           // the one-sided difference of the adjacent cell, not the
           // contact-angle condition (with g itself, T n = sigma (|g| n -
           // g (g.n)/|g|) pulled 1.5 % less than sigma 2 pi R on the
-          // sessile drop), and as |g_t|_delta - delta, without the
+          // sessile drop), and as |g_t|^2 / |g_t|_delta, without the
           // isotropic sigma delta I that the regularised |grad phi|_delta
           // leaves where phi is flat: divergence-free in the cells, where
           // the curvature form has no such term, it would load the whole
-          // face with sigma delta.
+          // face with sigma delta (and |g_t|_delta - delta still with
+          // sigma delta over the band, 1 % of the pull).
           Tensor<1, dim, Number> n_hat = nds;
           n_hat /= sqrt(nds * nds);
           Tensor<1, dim, Number> g_t = grad_x_phi;
@@ -582,7 +583,7 @@ namespace impinge
           for (unsigned int k = 0; k < dim; ++k)
             g_t[k] -= g_n * n_hat[k];
           const Number pull =
-            fc.sigma * (sqrt(g_t * g_t + fc.delta * fc.delta) - fc.delta);
+            fc.sigma * (g_t * g_t) / sqrt(g_t * g_t + fc.delta * fc.delta);
           for (unsigned int i = 0; i < x.size(); ++i)
             if (component[i] < Layout::displacement)
               {
