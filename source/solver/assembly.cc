@@ -454,6 +454,38 @@ namespace impinge
         }
     }
 
+    /** The fields, ALE geometry and the spatial area vector at a point of
+     * a fluid cell's face: what every fluid face term starts from. */
+    template <typename Number>
+    struct FluidFacePoint
+    {
+      double                 w; ///< JxW, times 2 pi r in axisymmetric
+      PointFields<Number>    now;
+      PointFields<double>    was;
+      ALEGeometry<Number>    g;
+      Tensor<1, dim, Number> nds; ///< Nanson: n ds = J F^{-T} N dS
+    };
+
+    template <typename Number>
+    FluidFacePoint<Number>
+    fluid_face_point(const FEFaceValues<dim>         &fev,
+                     const std::vector<unsigned int> &component,
+                     const std::vector<Number>       &x,
+                     const std::vector<double>       &x_old,
+                     const unsigned int               q,
+                     const CoordinateSystem           cs)
+    {
+      const Point<dim>      &X = fev.quadrature_point(q);
+      FluidFacePoint<Number> fp;
+      fp.w   = fev.JxW(q) * geometric_weight(X, cs);
+      fp.now = evaluate_fluid(fev, component, x, q, false);
+      fp.was = evaluate_fluid(fev, component, x_old, q, false);
+      fp.g   = ale_geometry(fp.now.grad_u, fp.now.u[0], X[0], cs);
+      fp.nds = FluidKernels::spatial_gradient(fp.g.Finv, fev.normal_vector(q));
+      fp.nds *= fp.g.J;
+      return fp;
+    }
+
     /**
      * Boundary residual of a fluid cell: on open faces the traction
      * -p_open n and the backflow term -beta rho / 2 min(a.n, 0) v; on open
@@ -473,21 +505,14 @@ namespace impinge
                         std::vector<Number>             &R)
     {
       using namespace FluidKernels;
-      const auto cs = ctx.coordinates;
       for (unsigned int q = 0; q < fev.n_quadrature_points; ++q)
         {
-          const Point<dim>         &X = fev.quadrature_point(q);
-          const double              w = fev.JxW(q) * geometric_weight(X, cs);
-          const PointFields<Number> now =
-            evaluate_fluid(fev, component, x, q, false);
-          const PointFields<double> was =
-            evaluate_fluid(fev, component, x_old, q, false);
-          const ALEGeometry<Number> g =
-            ale_geometry(now.grad_u, now.u[0], X[0], cs);
-          // Nanson: n ds = J F^{-T} N dS.
-          Tensor<1, dim, Number> nds =
-            spatial_gradient(g.Finv, fev.normal_vector(q));
-          nds *= g.J;
+          const FluidFacePoint<Number> fp =
+            fluid_face_point(fev, component, x, x_old, q, ctx.coordinates);
+          const double                  w   = fp.w;
+          const PointFields<Number>    &now = fp.now;
+          const PointFields<double>    &was = fp.was;
+          const Tensor<1, dim, Number> &nds = fp.nds;
           // Mesh velocity as in the cell: the momentum's (backflow) and the
           // phase field's (its flux).
           const PointFields<double> older =
@@ -546,23 +571,15 @@ namespace impinge
     {
       using namespace FluidKernels;
       using std::sqrt;
-      const auto cs = ctx.coordinates;
       for (unsigned int q = 0; q < fev.n_quadrature_points; ++q)
         {
-          const Point<dim>         &X = fev.quadrature_point(q);
-          const double              w = fev.JxW(q) * geometric_weight(X, cs);
-          const PointFields<Number> now =
-            evaluate_fluid(fev, component, x, q, false);
-          const PointFields<double> was =
-            evaluate_fluid(fev, component, x_old, q, false);
-          const ALEGeometry<Number> g =
-            ale_geometry(now.grad_u, now.u[0], X[0], cs);
-          Tensor<1, dim, Number> nds =
-            spatial_gradient(g.Finv, fev.normal_vector(q));
-          nds *= g.J;
-          const Tensor<1, dim, Number> grad_x_phi =
-            fc.semi_implicit ? spatial_gradient(g.Finv, was.grad_phi) :
-                               spatial_gradient(g.Finv, now.grad_phi);
+          const FluidFacePoint<Number> fp =
+            fluid_face_point(fev, component, x, x_old, q, ctx.coordinates);
+          const Tensor<1, dim, Number> &nds = fp.nds;
+          const double                  w   = fp.w;
+          const Tensor<1, dim, Number>  grad_x_phi =
+            fc.semi_implicit ? spatial_gradient(fp.g.Finv, fp.was.grad_phi) :
+                                spatial_gradient(fp.g.Finv, fp.now.grad_phi);
           // The 90 degree contact angle makes grad phi tangent to the
           // substrate, and T n = sigma |grad phi| n: the pull of the
           // contact line, normal to the face. It is evaluated with the
@@ -935,8 +952,10 @@ namespace impinge
     const StepContext  ctx = make_context(prm, dt, previous_dt);
     const FluidContext fc  = make_fluid_context(
       prm, dt, interface_thickness, mobility, coarse_cell_edge);
-    const auto &bc                = prm.boundary_conditions;
-    const bool  pressure_matrices = with_matrix && has_fluid;
+    const auto &bc = prm.boundary_conditions;
+    // The Schur-complement matrices serve the block preconditioner only.
+    const bool pressure_matrices =
+      with_matrix && has_fluid && prm.linear_solver.method != "direct";
 
     if (with_matrix)
       system_matrix = 0.;
