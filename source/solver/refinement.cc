@@ -204,7 +204,7 @@ namespace impinge
     const StepQuantities before = compute_step_quantities();
 
     // The time levels that survive: the current (= old) state, and x_{n-1}
-    // when the BDF2 fluid scheme has a history.
+    // when the BDF2 scheme has a history.
     const bool history =
       prm.time_stepping.scheme == TimeScheme::bdf2 && previous_dt > 0.;
     parallel::distributed::SolutionTransfer<dim, BlockVector> transfer(dofs);
