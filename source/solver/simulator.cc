@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 namespace impinge
 {
@@ -602,7 +603,8 @@ namespace impinge
                                           residuals);
     if (!converged)
       {
-        current = old;
+        step_failure = "Newton did not converge";
+        current      = old;
         return false;
       }
     if (has_fluid && prm.fluid.mesh_motion != "none")
@@ -610,10 +612,13 @@ namespace impinge
         const double j_min = min_mesh_jacobian();
         if (j_min < prm.fluid.minimum_mesh_jacobian)
           {
-            pcout << "  the mesh motion gives det F = " << j_min
-                  << " in the fluid, below <Fluid/Minimum mesh Jacobian> = "
-                  << prm.fluid.minimum_mesh_jacobian << std::endl;
-            current = old;
+            std::ostringstream message;
+            message << "the mesh motion gives det F = " << j_min
+                    << " in the fluid, below <Fluid/Minimum mesh Jacobian> = "
+                    << prm.fluid.minimum_mesh_jacobian;
+            pcout << "  " << message.str() << std::endl;
+            step_failure = message.str();
+            current      = old;
             return false;
           }
       }
@@ -807,17 +812,17 @@ namespace impinge
                 ts.time_step / 64.;
             AssertThrow(dt_step > floor,
                         ExcMessage(
-                          "Newton did not converge at step " +
-                          std::to_string(step_number + 1) +
+                          "Step " + std::to_string(step_number + 1) +
                           " (t = " + std::to_string(current_time) +
-                          " s) even with dt cut to " + std::to_string(floor) +
+                          " s) failed: " + step_failure +
+                          ", even with dt cut to " + std::to_string(floor) +
                           " s (1/64 of <Time stepping/Time step>, or the "
                           "CFL-controlled minimum). The earlier results in <" +
                           prm.output.directory + "> are complete."));
             dt                   = 0.5 * dt_step;
             successful_since_cut = 0;
-            pcout << "  Newton failed; retrying the step with dt = " << dt
-                  << " s" << std::endl;
+            pcout << "  step failed (" << step_failure
+                  << "); retrying with dt = " << dt << " s" << std::endl;
             continue;
           }
         ++step_number;

@@ -386,6 +386,8 @@ namespace impinge
     double       next_output_time = 0.;
     bool         is_set_up        = false;
     bool         single_update    = false; ///< accept the first Newton update
+    /** Why the last do_time_step() failed, for the messages of run(). */
+    std::string step_failure;
 
     RunStatistics                               stats;
     std::vector<std::pair<double, std::string>> pvd_records;
