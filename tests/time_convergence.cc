@@ -116,38 +116,6 @@ namespace
     return s.str();
   }
 
-  /** |u_h - u| in L2 at the end time. */
-  double
-  displacement_error(const Simulator &sim)
-  {
-    const auto                 &dofs = sim.dof_handler();
-    const MappingQ<dim>         mapping(1);
-    const QGauss<dim>           q(4);
-    FEValues<dim>               fev(mapping,
-                      dofs.get_fe(),
-                      q,
-                      update_values | update_JxW_values |
-                        update_quadrature_points);
-    std::vector<Tensor<1, dim>> u(q.size());
-    double                      e = 0.;
-    const double                g = std::sin(omega * end_time);
-    for (const auto &cell : dofs.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          fev.reinit(cell);
-          fev[FEValuesExtractors::Vector(Layout::displacement)]
-            .get_function_values(sim.solution(), u);
-          for (unsigned int k = 0; k < q.size(); ++k)
-            {
-              const double   x = fev.quadrature_point(k)[0];
-              Tensor<1, dim> ue;
-              ue[0] = a * g * x * x;
-              e += (u[k] - ue).norm_square() * fev.JxW(k);
-            }
-        }
-    return std::sqrt(Utilities::MPI::sum(e, MPI_COMM_WORLD));
-  }
-
   std::string
   input(const double dt, const bool bdf2)
   {
@@ -184,9 +152,11 @@ namespace
     return s.str();
   }
 
-  /** |v_h - v| in L2 at the end time. */
+  /** L2 error at the end time of the vector field starting at component
+   * @p first (velocity or displacement) against @p exact(x). */
+  template <typename Exact>
   double
-  velocity_error(const Simulator &sim)
+  l2_error(const Simulator &sim, const unsigned int first, const Exact &exact)
   {
     const auto                 &dofs = sim.dof_handler();
     const MappingQ<dim>         mapping(1);
@@ -196,24 +166,38 @@ namespace
                       q,
                       update_values | update_JxW_values |
                         update_quadrature_points);
-    std::vector<Tensor<1, dim>> v(q.size());
+    std::vector<Tensor<1, dim>> y(q.size());
     double                      e = 0.;
-    const double                g = std::sin(omega * end_time);
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           fev.reinit(cell);
-          fev[FEValuesExtractors::Vector(Layout::velocity)].get_function_values(
-            sim.solution(), v);
+          fev[FEValuesExtractors::Vector(first)].get_function_values(
+            sim.solution(), y);
           for (unsigned int k = 0; k < q.size(); ++k)
-            {
-              const double   y = fev.quadrature_point(k)[1];
-              Tensor<1, dim> ve;
-              ve[0] = g * 4. * y * (1. - y);
-              e += (v[k] - ve).norm_square() * fev.JxW(k);
-            }
+            e += (y[k] - exact(fev.quadrature_point(k))).norm_square() *
+                 fev.JxW(k);
         }
     return std::sqrt(Utilities::MPI::sum(e, MPI_COMM_WORLD));
+  }
+
+  /** |v_h - v| of the channel flow and |u_h - u| of the solid. */
+  double
+  velocity_error(const Simulator &sim)
+  {
+    const double g = std::sin(omega * end_time);
+    return l2_error(sim, Layout::velocity, [g](const Point<dim> &x) {
+      return Tensor<1, dim>({g * 4. * x[1] * (1. - x[1]), 0.});
+    });
+  }
+
+  double
+  displacement_error(const Simulator &sim)
+  {
+    const double g = std::sin(omega * end_time);
+    return l2_error(sim, Layout::displacement, [g](const Point<dim> &x) {
+      return Tensor<1, dim>({a * g * x[0] * x[0], 0.});
+    });
   }
 } // namespace
 
