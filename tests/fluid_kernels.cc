@@ -313,4 +313,18 @@ main(int argc, char **argv)
         << ", backward Euler without history: " << (lin < 1e-12 ? "yes" : "NO")
         << std::endl;
   }
+
+  // Mesh stiffness k_f (h_f/h_K)^chi J^-beta: the size and Jacobian
+  // factors, J-independent for beta = 0, finite at an inverted cell.
+  {
+    using FluidKernels::mesh_stiffness;
+    const double size = std::abs(mesh_stiffness(3., 0.5, 2., 0.5, 0.) - 0.75);
+    const double jac  = std::abs(mesh_stiffness(3., 0.5, 2., 0.5, 2.) - 3.);
+    const double floor =
+      std::abs(mesh_stiffness(3., 1., 1., -0.5, 1.) - 3. / 1e-2);
+    out << "mesh stiffness: size factor: " << (size < 1e-14 ? "yes" : "NO")
+        << ", Jacobian factor: " << (jac < 1e-14 ? "yes" : "NO")
+        << ", bounded at an inverted cell: " << (floor < 1e-10 ? "yes" : "NO")
+        << std::endl;
+  }
 }

@@ -10,11 +10,13 @@
 // 1e-9; a missing term gives 1e-3 or more. The SUPG runs are repeated with
 // the balanced curvature force (its curvature is that of the step's start,
 // so the force sigma kappa_h grad phi_{n+1} is differentiated in phi and
-// in the mesh displacement).
+// in the mesh displacement). The SUPG run without it is repeated with the
+// mesh stiffness k_f (h_f/h_K)^2 J^-2, which depends on the displacement.
 
 #include <impinge/solver/simulator.h>
 
 #include <sstream>
+#include <tuple>
 
 #include "tests.h"
 
@@ -24,7 +26,10 @@ using namespace impinge;
 namespace
 {
   std::string
-  input(const bool axisymmetric, const bool supg, const bool curvature)
+  input(const bool axisymmetric,
+        const bool supg,
+        const bool curvature,
+        const bool stiffened)
   {
     std::ostringstream s;
     s << "subsection Geometry\n"
@@ -43,7 +48,8 @@ namespace
       << "  set Surface tension = 1\n  set Mesh motion = harmonic\n"
       << "  set SUPG = " << (supg ? "true" : "false")
       << "\n  set Surface force = " << (curvature ? "curvature" : "stress")
-      << "\nend\n"
+      << "\n  set Mesh size exponent = " << (stiffened ? 2 : 1)
+      << "\n  set Mesh Jacobian exponent = " << (stiffened ? 2 : 0) << "\nend\n"
       << "subsection Time stepping\n  set Scheme = theta\n  set Theta = 1\n"
       << "  set Time step = 0.02\n  set CFL number = 0\n"
       << "  set End time = 0.04\nend\n"
@@ -68,19 +74,23 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   auto                            &out = impinge_tests::output();
   for (const bool axi : {false, true})
-    for (const auto &[supg, curvature] : {std::pair(false, false),
-                                          std::pair(true, false),
-                                          std::pair(true, true)})
+    for (const auto &[supg, curvature, stiffened] :
+         {std::tuple(false, false, false),
+          std::tuple(true, false, false),
+          std::tuple(true, true, false),
+          std::tuple(true, false, true)})
       {
         Parameters::All  parameters;
         ParameterHandler prm;
-        parameters.read_from_string(input(axi, supg, curvature), prm);
+        parameters.read_from_string(input(axi, supg, curvature, stiffened),
+                                    prm);
         Simulator sim(parameters, MPI_COMM_WORLD);
         sim.run();
         const double error = sim.jacobian_error(0.02, 0.1, 1e-3);
         out << (axi ? "axisymmetric" : "planar")
             << (supg ? ", SUPG" : ", Galerkin")
             << (curvature ? ", curvature force" : "")
+            << (stiffened ? ", Jacobian-stiffened mesh" : "")
             << ": |J d - FD| / |J d| below 1e-6: "
             << (error < 1e-6 ? "yes" : "NO") << std::endl;
         std::cerr << "jacobian error " << error << std::endl;

@@ -581,6 +581,15 @@ namespace impinge
                         "mesh has fluid cells: ILU(0) (robust for the "
                         "mass-dominated, convective fluid block at Courant "
                         "numbers near 1) or ML AMG.");
+      prm.declare_entry(
+        "Displacement coupling",
+        "full",
+        Patterns::Selection("triangular|full"),
+        "How the block preconditioner treats the dependence of the fluid rows "
+        "(momentum, continuity, phase field) on the displacement, the ALE "
+        "geometry terms, when the fluid mesh moves: triangular leaves it out "
+        "(one fluid solve per iteration); full adds the back substitution of "
+        "the block LU factorisation (two fluid solves per iteration).");
       prm.declare_entry("Direct fallback",
                         "false",
                         Patterns::Bool(),
@@ -603,6 +612,7 @@ namespace impinge
       amg_smoother_sweeps           = prm.get_integer("AMG smoother sweeps");
       fluid_velocity_preconditioner = prm.get("Fluid velocity preconditioner");
       direct_fallback               = prm.get_bool("Direct fallback");
+      displacement_coupling         = prm.get("Displacement coupling");
       prm.leave_subsection();
     }
 
@@ -1145,6 +1155,19 @@ namespace impinge
                         "liquid volume is kept; the volume moved is written "
                         "as phase_field_clipped (relative) to "
                         "time_series.csv.");
+      prm.declare_entry("Mesh size exponent",
+                        "1",
+                        Patterns::Double(0.),
+                        "chi of the harmonic mesh stiffness k_f (h_f/h_K)^chi "
+                        "J^-beta [-]: cells smaller than others are stiffer "
+                        "and deform less.");
+      prm.declare_entry("Mesh Jacobian exponent",
+                        "0",
+                        Patterns::Double(0.),
+                        "beta of the harmonic mesh stiffness k_f (h_f/h_K)^chi "
+                        "J^-beta [-], J = det F of the mesh motion: a "
+                        "compressed cell stiffens and passes the motion on to "
+                        "better-shaped ones.");
       prm.declare_entry("Minimum mesh Jacobian",
                         "0.1",
                         Patterns::Double(0., 1.),
@@ -1189,6 +1212,8 @@ namespace impinge
       backflow                   = prm.get_double("Backflow");
       mesh_motion                = prm.get("Mesh motion");
       minimum_mesh_jacobian      = prm.get_double("Minimum mesh Jacobian");
+      mesh_size_exponent         = prm.get_double("Mesh size exponent");
+      mesh_jacobian_exponent     = prm.get_double("Mesh Jacobian exponent");
       phase_field_limiter        = prm.get_bool("Phase field limiter");
       prm.enter_subsection("Mesh displacement");
       mesh_displacement.parse_parameters(prm);

@@ -64,6 +64,8 @@ namespace impinge
       bool         mesh_rows;  ///< assemble the harmonic mesh equation
       double       mesh_scale; ///< rho_l h_f^2 / dt [kg/(m s)]
       double       finest_h;   ///< h_f: finest cell edge [m]
+      double       mesh_chi;   ///< size exponent of the mesh stiffness [-]
+      double       mesh_beta;  ///< Jacobian exponent of the mesh stiffness [-]
       unsigned int velocity_degree;
 
       template <typename Number>
@@ -257,11 +259,11 @@ namespace impinge
       const bool   axi = cs == CoordinateSystem::axisymmetric;
       const double dt  = ctx.dt;
       const double h   = cell_h / fc.velocity_degree;
-      // Stiffened as 1/h_K, scaled so that the finest cells match the
-      // inertia rows rho h_f^2/dt of the solid and the fluid they meet:
-      // stiffer rows would turn round-off of the interface displacement
-      // into residuals that no relative tolerance can reach.
-      const double mesh_k = fc.mesh_scale * fc.finest_h / cell_h;
+      // Mesh stiffness scaled so that the finest cells match the inertia
+      // rows rho h_f^2/dt of the solid and the fluid they meet: stiffer rows
+      // would turn round-off of the interface displacement into residuals
+      // that no relative tolerance can reach.
+      const double size_ratio = fc.finest_h / cell_h;
       for (auto &r : R)
         r = 0.;
 
@@ -290,6 +292,12 @@ namespace impinge
               grad_u_mid[i][j] = 0.5 * (now.grad_u[i][j] + was.grad_u[i][j]);
           const ALEGeometry<Number> g_mid = ale_geometry(
             grad_u_mid, Number(0.5 * (now.u[0] + was.u[0])), r, cs);
+          const Number mesh_k = fc.mesh_rows ? mesh_stiffness(fc.mesh_scale,
+                                                              size_ratio,
+                                                              fc.mesh_chi,
+                                                              g.J,
+                                                              fc.mesh_beta) :
+                                               Number(0.);
 
           // dv/dt and the convective velocity a = v - w, w = du/dt, of the
           // momentum; the phase field keeps w = (u - u_n)/dt, with which its
@@ -881,6 +889,8 @@ namespace impinge
       c.mesh_rows       = f.mesh_motion == "harmonic";
       c.finest_h        = coarse_h / std::pow(2., prm.refinement.max_level);
       c.mesh_scale      = f.liquid_density / dt * c.finest_h * c.finest_h;
+      c.mesh_chi        = f.mesh_size_exponent;
+      c.mesh_beta       = f.mesh_jacobian_exponent;
       c.velocity_degree = prm.finite_elements.velocity_degree;
       return c;
     }

@@ -33,7 +33,8 @@ namespace impinge
     const TrilinosWrappers::SparseMatrix *pressure_mass,
     const TrilinosWrappers::SparseMatrix *pressure_laplace,
     const double                          dt,
-    const IndexSet                       *mesh_rows)
+    const IndexSet                       *mesh_rows,
+    const bool                            back_substitution)
     : J(J)
     , quasi_static(quasi_static)
     , parameters(parameters)
@@ -41,6 +42,7 @@ namespace impinge
     , constant_modes(constant_modes)
     , fluid(pressure_mass != nullptr)
     , dt(dt)
+    , back_substitution(back_substitution && fluid)
   {
     using namespace Layout;
     const auto &Avv = J.block(velocity_block, velocity_block);
@@ -173,8 +175,38 @@ namespace impinge
         return;
       }
 
+    // (phi, p, v), then u from its Schur complement, then (full) the back
+    // substitution for the fluid rows' dependence on u.
+    apply_fluid(dst, src);
+    J.block(displacement_block, velocity_block)
+      .vmult(tmp, dst.block(velocity_block));
+    tmp.sadd(-1., src.block(displacement_block));
+    amg_second.vmult(dst.block(displacement_block), tmp);
+    if (back_substitution)
+      {
+        if (coupling_rhs.n_blocks() == 0)
+          {
+            coupling_rhs.reinit(dst);
+            correction.reinit(dst);
+          }
+        const auto &y_u = dst.block(displacement_block);
+        for (const unsigned int b :
+             {velocity_block, pressure_block, phase_field_block})
+          J.block(b, displacement_block).vmult(coupling_rhs.block(b), y_u);
+        apply_fluid(correction, coupling_rhs);
+        for (const unsigned int b :
+             {velocity_block, pressure_block, phase_field_block})
+          dst.block(b) -= correction.block(b);
+      }
+  }
+
+  void
+  BlockPreconditioner::apply_fluid(BlockVector       &dst,
+                                   const BlockVector &src) const
+  {
+    using namespace Layout;
     // phi, then p with S^{-1} = M^{-1} + L^{-1}/dt (the sign makes the
-    // block triangle [[A, B^T], [0, -S]]), then v, then u.
+    // block triangle [[A, B^T], [0, -S]]), then v.
     auto &y_phi = dst.block(phase_field_block);
     auto &y_p   = dst.block(pressure_block);
     auto &y_v   = dst.block(velocity_block);
@@ -191,10 +223,6 @@ namespace impinge
       ilu_v.vmult(y_v, tmp_v);
     else
       amg_first.vmult(y_v, tmp_v);
-
-    J.block(displacement_block, velocity_block).vmult(tmp, y_v);
-    tmp.sadd(-1., src.block(displacement_block));
-    amg_second.vmult(dst.block(displacement_block), tmp);
   }
 
 
@@ -418,7 +446,10 @@ namespace impinge
           has_fluid ? &pressure_mass : nullptr,
           has_fluid ? &pressure_laplace : nullptr,
           dt,
-          has_fluid && has_solid ? &mesh_rows : nullptr);
+          has_fluid && has_solid ? &mesh_rows : nullptr,
+          // Only a moving fluid mesh makes the fluid rows depend on u.
+          ls.displacement_coupling == "full" &&
+            prm.fluid.mesh_motion != "none");
         preconditioner_is_current = true;
       }
 

@@ -177,6 +177,11 @@ namespace impinge
       double      grad_div        = 0.;     ///< gamma_gd / (mu + rho |v| h) [-]
       double      backflow        = 1.;     ///< beta of the backflow term [-]
       std::string mesh_motion     = "none"; ///< none|prescribed|harmonic
+      /** Mesh stiffness k_f (h_f/h_K)^chi J^-beta of the harmonic extension
+       * (FluidKernels::mesh_stiffness): chi [-] stiffens small cells, beta
+       * [-] compressed ones. */
+      double mesh_size_exponent     = 1.;
+      double mesh_jacobian_exponent = 0.;
       /** A step whose mesh motion gives det F below this anywhere in the
        * fluid is rejected and retried with half the time step [-]. */
       double         minimum_mesh_jacobian = 0.1;
@@ -260,6 +265,10 @@ namespace impinge
       unsigned int amg_smoother_sweeps = 4;
       /** Inner solver on the velocity block when there is fluid. */
       std::string fluid_velocity_preconditioner = "ilu"; ///< ilu|amg
+      /** Block factorisation over the (phi, p, v) and u blocks:
+       * "triangular" leaves the fluid rows' dependence on u (the ALE
+       * geometry terms) out; "full" adds the back substitution for it. */
+      std::string displacement_coupling = "full"; ///< triangular|full
       /** Solve a Newton step with the direct solver when the Krylov method
        * reaches its iteration limit. */
       bool direct_fallback = false;

@@ -282,6 +282,35 @@ namespace impinge
       return 1. / sqrt(a * a + b * b + c * c);
     }
 
+    /**
+     * Coefficient of the mesh equation (F6) at a point [kg/(m s)]:
+     * k_f (h_f/h_K)^chi J^-beta, with @p size_ratio = h_f/h_K and J the
+     * det F of the mesh motion there. The size factor makes small cells
+     * (next to the interface and at corners) stiffer than the large ones
+     * that can take the deformation. The Jacobian factor stiffens a cell as
+     * it is compressed, so the motion moves on to the cells that are still
+     * well shaped instead of folding the first one (Jacobian-based
+     * stiffening, Stein, Tezduyar and Benson 2003). J is bounded below by
+     * @p j_floor so that the coefficient stays finite at a Newton iterate
+     * that has inverted a cell; the step is then rejected by the mesh check.
+     */
+    template <typename Number>
+    Number
+    mesh_stiffness(const double  k_f,
+                   const double  size_ratio,
+                   const double  chi,
+                   const Number &J,
+                   const double  beta,
+                   const double  j_floor = 1e-2)
+    {
+      using std::pow;
+      const double k = k_f * std::pow(size_ratio, chi);
+      if (beta == 0.)
+        return Number(k);
+      const Number Jc = J < j_floor ? Number(j_floor) : J;
+      return k * pow(Jc, -beta);
+    }
+
     /** The equilibrium profile of the conservative phase field at signed
      * distance @p d from the interface (d > 0 outside the liquid). */
     inline double

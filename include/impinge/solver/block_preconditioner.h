@@ -45,6 +45,14 @@ namespace impinge
    * Laplacian), which weighs each phase with its own density and viscosity
    * and so stays robust at large density ratios; then AMG on the velocity
    * block with the pressure and phase-field couplings moved to the right.
+   * With Linear solver/Displacement coupling = full (and a moving fluid
+   * mesh) the displacement solve
+   * is followed by the back substitution y_f -= P_f^{-1} A_fu y_u of the
+   * block LU factorisation, f = (v, p, phi): the fluid rows' ALE
+   * dependence on the mesh displacement (pressure and viscous stress times
+   * the derivative of J F^{-T}) is then in the preconditioner, and the
+   * solid's factorisation [[A_vv, A_vu], [A_uv, A_uu]] is exact up to the
+   * inner AMG solves.
    */
   class BlockPreconditioner
   {
@@ -60,6 +68,10 @@ namespace impinge
      *        hold the fluid's mesh equation (with fluid and solid cells).
      * @param velocity_components  for each locally owned row of the velocity
      *        (and displacement) block, the vector component it belongs to.
+     * @param back_substitution  with fluid cells, follow the displacement
+     *        solve by the back substitution for the fluid rows' dependence
+     *        on u (a moving fluid mesh; Linear solver/Displacement
+     *        coupling = full).
      */
     BlockPreconditioner(
       const BlockMatrix                            &J,
@@ -68,15 +80,21 @@ namespace impinge
       const Parameters::LinearSolver               &parameters,
       const Epetra_MultiVector                     &rigid_body_modes,
       const std::vector<std::vector<bool>>         &constant_modes,
-      const dealii::TrilinosWrappers::SparseMatrix *pressure_mass    = nullptr,
-      const dealii::TrilinosWrappers::SparseMatrix *pressure_laplace = nullptr,
-      double                                        dt               = 1.,
-      const dealii::IndexSet                       *mesh_rows        = nullptr);
+      const dealii::TrilinosWrappers::SparseMatrix *pressure_mass     = nullptr,
+      const dealii::TrilinosWrappers::SparseMatrix *pressure_laplace  = nullptr,
+      double                                        dt                = 1.,
+      const dealii::IndexSet                       *mesh_rows         = nullptr,
+      bool                                          back_substitution = false);
 
     void
     vmult(BlockVector &dst, const BlockVector &src) const;
 
   private:
+    /** The (phi, p, v) part of the fluid's factorisation applied to @p src;
+     * the displacement entries of @p src and @p dst are not used. */
+    void
+    apply_fluid(BlockVector &dst, const BlockVector &src) const;
+
     void
     build_amg(dealii::TrilinosWrappers::PreconditionAMG    &amg,
               const dealii::TrilinosWrappers::SparseMatrix &A,
@@ -100,10 +118,13 @@ namespace impinge
     // Fluid part.
     const bool                                    fluid;
     const double                                  dt;
+    const bool                                    back_substitution;
     dealii::TrilinosWrappers::PreconditionAMG     amg_laplace;
     dealii::TrilinosWrappers::PreconditionILU     ilu_phi, ilu_v;
     bool                                          use_ilu_v = false;
     mutable dealii::TrilinosWrappers::MPI::Vector tmp_v, tmp_p;
+    /** displacement coupling = full: r - C y_u and its fluid solve. */
+    mutable BlockVector coupling_rhs, correction;
   };
 } // namespace impinge
 

@@ -1,0 +1,108 @@
+// The block preconditioner of the monolithic fluid-solid system. A water
+// drop falls onto a soft elastic substrate (two-way coupling, harmonic mesh
+// motion, surface tension, gravity, planar), two steps on a small adaptive
+// mesh, solved three times: with MUMPS, and with FGMRES under the two
+// displacement couplings of the preconditioner (Linear solver/Displacement
+// coupling). Checked: the two FGMRES runs reach the direct solver's state
+// (the preconditioner only changes the iteration, not the solution), and the
+// back substitution of the full block factorisation (the fluid rows'
+// dependence on the mesh displacement) takes fewer FGMRES iterations than
+// the triangular one, which leaves that dependence to the Krylov method.
+
+#include <impinge/solver/simulator.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "tests.h"
+
+using namespace dealii;
+using namespace impinge;
+
+namespace
+{
+  std::string
+  input(const std::string &method, const std::string &coupling)
+  {
+    std::ostringstream s;
+    s << "subsection Geometry\n"
+      << "  set Coordinate system = planar\n"
+      << "  set Width = 1\n  set Fluid height = 1\n  set Solid height = 0.5\n"
+      << "  set Solid region = true\n  set Coarse cell size = 0.25\nend\n"
+      << "subsection Solid\n  set Density = 1500\n"
+      << "  set Young's modulus = 2e5\n  set Poisson ratio = 0.3\nend\n"
+      << "subsection Physics\n  set Gravity = 0, -10\n"
+      << "  set Coupling = two-way\n  set Reference length = 0.25\n"
+      << "  set Reference velocity = 1\nend\n"
+      << "subsection Fluid\n"
+      << "  set Liquid density = 1000\n  set Liquid viscosity = 0.1\n"
+      << "  set Gas density = 10\n  set Gas viscosity = 0.01\n"
+      << "  set Surface tension = 1\n  set Mesh motion = harmonic\nend\n"
+      << "subsection Time stepping\n  set Scheme = theta\n  set Theta = 1\n"
+      << "  set Time step = 0.02\n  set CFL number = 0\n"
+      << "  set End time = 0.04\nend\n"
+      << "subsection Mesh refinement\n"
+      << "  set Initial global refinements = 1\n  set Maximum level = 2\n"
+      << "  set Interface refinement = true\nend\n"
+      << "subsection Newton\n  set Relative residual tolerance = 1e-11\n"
+      << "  set Absolute residual tolerance = 1e-13\n"
+      << "  set Update tolerance = 1e-12\nend\n"
+      << "subsection Linear solver\n  set Method = " << method << "\n"
+      << "  set Relative tolerance = 1e-11\n"
+      << "  set Displacement coupling = " << coupling << "\nend\n"
+      << "subsection Boundary conditions\n"
+      << "  set Roller = 0, 3, 5\n  set Fixed = 2\n  set Open = 4\nend\n"
+      << "subsection Initial conditions\n  set Drop radius = 0.25\n"
+      << "  set Drop center = 0.5, 0.3\n  set Drop velocity = 0, -1\nend\n"
+      << "subsection Output\n  set Directory = output_coupled_preconditioner\n"
+      << "  set Progress = false\nend\n";
+    return s.str();
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  auto                            &out = impinge_tests::output();
+
+  std::vector<TrilinosWrappers::MPI::BlockVector> states;
+  std::vector<unsigned int>                       iterations;
+  for (const auto &[method, coupling] : {std::pair("direct", "full"),
+                                         std::pair("fgmres", "triangular"),
+                                         std::pair("fgmres", "full")})
+    {
+      Parameters::All  parameters;
+      ParameterHandler prm;
+      parameters.read_from_string(input(method, coupling), prm);
+      Simulator sim(parameters, MPI_COMM_WORLD);
+      sim.run();
+      states.push_back(sim.solution());
+      iterations.push_back(sim.statistics().linear_iterations);
+      std::cerr << method << ", " << coupling << ": "
+                << sim.statistics().newton_iterations << " Newton, "
+                << sim.statistics().linear_iterations << " linear" << std::endl;
+    }
+
+  // The meshes are the same: refinement follows the same phase field.
+  const auto distance = [&](const unsigned int k) {
+    double d2 = 0., n2 = 0.;
+    for (unsigned int b = 0; b < states[0].n_blocks(); ++b)
+      for (const auto i : states[0].block(b).locally_owned_elements())
+        {
+          d2 += std::pow(states[k].block(b)[i] - states[0].block(b)[i], 2);
+          n2 += std::pow(states[0].block(b)[i], 2);
+        }
+    return std::sqrt(Utilities::MPI::sum(d2, MPI_COMM_WORLD) /
+                     Utilities::MPI::sum(n2, MPI_COMM_WORLD));
+  };
+  for (unsigned int k = 1; k < 3; ++k)
+    {
+      std::cerr << "relative difference " << distance(k) << std::endl;
+      out << (k == 1 ? "triangular" : "full")
+          << ": state equals the direct solver's to 1e-6: "
+          << (distance(k) < 1e-6 ? "yes" : "NO") << std::endl;
+    }
+  out << "full needs fewer FGMRES iterations than triangular: "
+      << (iterations[2] < iterations[1] ? "yes" : "NO") << std::endl;
+}
