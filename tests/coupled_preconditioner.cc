@@ -24,39 +24,20 @@ namespace
   std::string
   input(const std::string &method, const std::string &coupling)
   {
-    std::ostringstream s;
-    s << "subsection Geometry\n"
-      << "  set Coordinate system = planar\n"
-      << "  set Width = 1\n  set Fluid height = 1\n  set Solid height = 0.5\n"
-      << "  set Solid region = true\n  set Coarse cell size = 0.25\nend\n"
-      << "subsection Solid\n  set Density = 1500\n"
-      << "  set Young's modulus = 2e5\n  set Poisson ratio = 0.3\nend\n"
-      << "subsection Physics\n  set Gravity = 0, -10\n"
-      << "  set Coupling = two-way\n  set Reference length = 0.25\n"
-      << "  set Reference velocity = 1\nend\n"
-      << "subsection Fluid\n"
-      << "  set Liquid density = 1000\n  set Liquid viscosity = 0.1\n"
-      << "  set Gas density = 10\n  set Gas viscosity = 0.01\n"
-      << "  set Surface tension = 1\n  set Mesh motion = harmonic\nend\n"
-      << "subsection Time stepping\n  set Scheme = theta\n  set Theta = 1\n"
-      << "  set Time step = 0.02\n  set CFL number = 0\n"
-      << "  set End time = 0.04\nend\n"
-      << "subsection Mesh refinement\n"
-      << "  set Initial global refinements = 1\n  set Maximum level = 2\n"
-      << "  set Interface refinement = true\nend\n"
-      << "subsection Newton\n  set Relative residual tolerance = 1e-11\n"
-      << "  set Absolute residual tolerance = 1e-13\n"
-      << "  set Update tolerance = 1e-12\nend\n"
-      << "subsection Linear solver\n  set Method = " << method << "\n"
-      << "  set Relative tolerance = 1e-11\n"
-      << "  set Displacement coupling = " << coupling << "\nend\n"
-      << "subsection Boundary conditions\n"
-      << "  set Roller = 0, 3, 5\n  set Fixed = 2\n  set Open = 4\nend\n"
-      << "subsection Initial conditions\n  set Drop radius = 0.25\n"
-      << "  set Drop center = 0.5, 0.3\n  set Drop velocity = 0, -1\nend\n"
-      << "subsection Output\n  set Directory = output_coupled_preconditioner\n"
-      << "  set Progress = false\nend\n";
-    return s.str();
+    return impinge_tests::drop_on_soft_substrate(
+      false,
+      "",
+      "subsection Newton\n  set Relative residual tolerance = 1e-11\n"
+      "  set Absolute residual tolerance = 1e-13\n"
+      "  set Update tolerance = 1e-12\nend\n"
+      "subsection Linear solver\n  set Method = " +
+        method +
+        "\n  set Relative tolerance = 1e-11\n"
+        "  set Displacement coupling = " +
+        coupling +
+        "\nend\n"
+        "subsection Output\n  set Directory = output_coupled_preconditioner\n"
+        "  set Progress = false\nend\n");
   }
 } // namespace
 

@@ -10,6 +10,8 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
+#include <string>
 
 namespace impinge_tests
 {
@@ -25,6 +27,49 @@ namespace impinge_tests
           stream = std::make_unique<std::ofstream>("/dev/null");
       }
     return *stream;
+  }
+
+  /**
+   * Parameters of a small coupled case: a water drop (R = 0.25) falling at
+   * 1 m/s onto a soft elastic substrate (E = 2e5 Pa), two-way coupled with
+   * harmonic mesh motion, surface tension and gravity, two steps of 0.02 s
+   * on an adaptive mesh with hanging nodes. @p fluid is added to subsection
+   * Fluid, @p rest (the linear solver, output) after it.
+   */
+  inline std::string
+  drop_on_soft_substrate(const bool         axisymmetric,
+                         const std::string &fluid,
+                         const std::string &rest)
+  {
+    std::ostringstream s;
+    s << "subsection Geometry\n"
+      << "  set Coordinate system = "
+      << (axisymmetric ? "axisymmetric" : "planar") << "\n"
+      << "  set Width = 1\n  set Fluid height = 1\n  set Solid height = 0.5\n"
+      << "  set Solid region = true\n  set Coarse cell size = 0.25\nend\n"
+      << "subsection Solid\n  set Density = 1500\n"
+      << "  set Young's modulus = 2e5\n  set Poisson ratio = 0.3\nend\n"
+      << "subsection Physics\n  set Gravity = 0, -10\n"
+      << "  set Coupling = two-way\n  set Reference length = 0.25\n"
+      << "  set Reference velocity = 1\nend\n"
+      << "subsection Fluid\n"
+      << "  set Liquid density = 1000\n  set Liquid viscosity = 0.1\n"
+      << "  set Gas density = 10\n  set Gas viscosity = 0.01\n"
+      << "  set Surface tension = 1\n  set Mesh motion = harmonic\n"
+      << fluid << "end\n"
+      << "subsection Time stepping\n  set Scheme = theta\n  set Theta = 1\n"
+      << "  set Time step = 0.02\n  set CFL number = 0\n"
+      << "  set End time = 0.04\nend\n"
+      << "subsection Mesh refinement\n"
+      << "  set Initial global refinements = 1\n  set Maximum level = 2\n"
+      << "  set Interface refinement = true\nend\n"
+      << "subsection Boundary conditions\n"
+      << "  set Roller = 0, 3, 5\n  set Fixed = 2\n  set Open = 4\nend\n"
+      << "subsection Initial conditions\n  set Drop radius = 0.25\n"
+      << "  set Drop center = " << (axisymmetric ? "0" : "0.5")
+      << ", 0.3\n  set Drop velocity = 0, -1\nend\n"
+      << rest;
+    return s.str();
   }
 } // namespace impinge_tests
 
