@@ -123,7 +123,7 @@ namespace impinge
     dealii::TrilinosWrappers::PreconditionILU     ilu_phi, ilu_v;
     bool                                          use_ilu_v = false;
     mutable dealii::TrilinosWrappers::MPI::Vector tmp_v, tmp_p;
-    /** displacement coupling = full: r - C y_u and its fluid solve. */
+    /** Back substitution: A_fu y_u and its fluid solve. */
     mutable BlockVector coupling_rhs, correction;
   };
 } // namespace impinge
