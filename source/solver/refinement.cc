@@ -240,7 +240,11 @@ namespace impinge
     const StepQuantities after = compute_step_quantities();
     stats.adaptation_energy += after.kinetic_energy + after.elastic_energy -
                                before.kinetic_energy - before.elastic_energy;
-    stats.last = after;
+    // The interface loads come from the last residual assembly, not from
+    // the state, so they survive the mesh change until the next step.
+    const InterfaceLoads loads = stats.last.loads;
+    stats.last                 = after;
+    stats.last.loads           = loads;
 
     preconditioner.reset();
     preconditioner_is_current = false;
