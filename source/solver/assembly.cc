@@ -1037,6 +1037,71 @@ namespace impinge
     std::vector<Tensor<1, dim>>          nodal_normal(quadrature.size());
     std::vector<Tensor<1, dim>>          face_traction(face_quadrature.size());
 
+    // The mesh equation is tested with functions that vanish on the
+    // fluid-solid interface, whose displacement rows are the solid's
+    // kinematic equation. A fluid cell's own interface rows are dropped in
+    // cell_residual; but a hanging node of the fluid beside the interface
+    // (where the fluid cells along it change level) passes its mesh row on
+    // to its masters, and those on the interface would sum it with their
+    // kinematic rows, leaving v there unrelated to du/dt. This withdraws
+    // that share, w (row i) for each interface master m of a constrained
+    // mesh DoF i with weight w, in the matrix and in the right-hand side,
+    // with the inhomogeneous columns that the distribution moved to the
+    // right-hand side.
+    std::vector<types::global_dof_index> share_rows;
+    FullMatrix<double>                   share_matrix;
+    Vector<double>                       share_rhs;
+    const auto                           withdraw_interface_share =
+      [&](const AffineConstraints<double> &c, const bool matrix) {
+        share_rows.clear();
+        std::vector<std::pair<unsigned int, std::pair<unsigned int, double>>>
+          shares; // (local i, (share row, w))
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            if (component[i] < Layout::displacement ||
+                component[i] >= Layout::pressure)
+              continue;
+            const auto *line = c.get_constraint_entries(local_dofs[i]);
+            if (line == nullptr)
+              continue;
+            for (const auto &[m, w] : *line)
+              if (locally_relevant.is_element(m) &&
+                  solid_dof[locally_relevant.index_within_set(m)])
+                {
+                  const auto it =
+                    std::find(share_rows.begin(), share_rows.end(), m);
+                  const unsigned int k = it - share_rows.begin();
+                  if (it == share_rows.end())
+                    share_rows.push_back(m);
+                  shares.push_back({i, {k, w}});
+                }
+          }
+        if (share_rows.empty())
+          return;
+        share_rhs.reinit(share_rows.size());
+        if (matrix)
+          share_matrix.reinit(share_rows.size(), n);
+        for (const auto &[i, kw] : shares)
+          {
+            const auto [k, w] = kw;
+            share_rhs[k] -= w * cell_rhs[i];
+            if (matrix)
+              for (unsigned int j = 0; j < n; ++j)
+                {
+                  share_matrix(k, j) -= w * cell_matrix(i, j);
+                  if (c.is_inhomogeneously_constrained(local_dofs[j]))
+                    share_rhs[k] += w * cell_matrix(i, j) *
+                                    c.get_inhomogeneity(local_dofs[j]);
+                }
+          }
+        c.distribute_local_to_global(share_rhs, share_rows, system_rhs);
+        if (matrix)
+          c.distribute_local_to_global(share_matrix,
+                                       share_rows,
+                                       local_dofs,
+                                       system_matrix);
+      };
+
     for (const auto &cell : dofs.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
@@ -1167,6 +1232,8 @@ namespace impinge
               linearize(ADNumber());
             cm.distribute_local_to_global(
               cell_matrix, cell_rhs, local_dofs, system_matrix, system_rhs);
+            if (!solid && has_solid)
+              withdraw_interface_share(cm, true);
             if (pressure_matrices)
               {
                 for (unsigned int a = 0; a < np; ++a)
@@ -1229,6 +1296,8 @@ namespace impinge
             newton_constraints.distribute_local_to_global(cell_rhs,
                                                           local_dofs,
                                                           system_rhs);
+            if (!solid && has_solid)
+              withdraw_interface_share(newton_constraints, false);
           }
       }
 

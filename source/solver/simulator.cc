@@ -133,17 +133,37 @@ namespace impinge
         offset += n;
       }
 
-    // DoFs of solid cells: on the fluid-solid interface their displacement
-    // rows belong to the solid's kinematic equation.
+    // DoFs of solid cells and DoFs on the fluid side of fluid-solid faces:
+    // on the interface their displacement rows belong to the solid's
+    // kinematic equation. The second kind are DoFs that no solid cell has
+    // when the two sides differ in level: the face midpoint of a coarser
+    // fluid cell (degree 2), to which the finer solid's vertex there is
+    // constrained, and the hanging nodes of a finer fluid cell. Left to the
+    // mesh equation, the coarse side's row would sum the mesh equation and
+    // the kinematic rows condensed into it, and v there would follow
+    // neither.
     solid_dof.assign(locally_relevant.n_elements(), 0);
     {
       std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
+      std::vector<types::global_dof_index> face_dofs(fe.n_dofs_per_face());
       for (const auto &cell : dofs.active_cell_iterators())
-        if (!cell->is_artificial() && Geometry::is_solid(cell))
+        if (!cell->is_artificial())
           {
-            cell->get_dof_indices(local_dofs);
-            for (const auto i : local_dofs)
-              solid_dof[locally_relevant.index_within_set(i)] = 1;
+            if (Geometry::is_solid(cell))
+              {
+                cell->get_dof_indices(local_dofs);
+                for (const auto i : local_dofs)
+                  solid_dof[locally_relevant.index_within_set(i)] = 1;
+              }
+            else
+              for (const auto f : cell->face_indices())
+                if (!cell->at_boundary(f) &&
+                    Geometry::is_solid(cell->neighbor(f)))
+                  {
+                    cell->face(f)->get_dof_indices(face_dofs);
+                    for (const auto i : face_dofs)
+                      solid_dof[locally_relevant.index_within_set(i)] = 1;
+                  }
           }
     }
     // Interface DoFs (touching a fluid and a solid cell) and support DoFs
