@@ -327,4 +327,25 @@ main(int argc, char **argv)
         << ", bounded at an inverted cell: " << (floor < 1e-10 ? "yes" : "NO")
         << std::endl;
   }
+  // Density-scaled surface force: the weight's mean over the profile is 1
+  // (midpoint rule, exact for the linear weight), so the jump is kept; it
+  // is 2 rho_g / (rho_l + rho_g) in the gas and clipped outside [0, 1].
+  {
+    using FluidKernels::density_scaled_weight;
+    const double       rho_l = 1000., rho_g = 1.2;
+    const unsigned int m    = 1000;
+    double             mean = 0.;
+    for (unsigned int k = 0; k < m; ++k)
+      mean += density_scaled_weight((k + 0.5) / m, rho_l, rho_g) / m;
+    const double gas     = std::abs(density_scaled_weight(0., rho_l, rho_g) -
+                                2. * rho_g / (rho_l + rho_g));
+    const double clipped = std::abs(density_scaled_weight(-0.1, rho_l, rho_g) -
+                                    density_scaled_weight(0., rho_l, rho_g)) +
+                           std::abs(density_scaled_weight(1.1, rho_l, rho_g) -
+                                    density_scaled_weight(1., rho_l, rho_g));
+    out << "density-scaled surface force weight: mean 1 over the profile: "
+        << (std::abs(mean - 1.) < 1e-12 ? "yes" : "NO")
+        << ", gas value: " << (gas < 1e-15 ? "yes" : "NO")
+        << ", clipped: " << (clipped < 1e-15 ? "yes" : "NO") << std::endl;
+  }
 }

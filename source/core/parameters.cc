@@ -1100,6 +1100,15 @@ namespace impinge
         "lies in the pressure space when phi and p share the element. "
         "With semi-implicit treatment the surface viscosity "
         "dt T_n grad v is kept.");
+      prm.declare_entry(
+        "Density-scaled surface force",
+        "false",
+        Patterns::Bool(),
+        "Curvature form only: multiply the force sigma kappa_h grad phi "
+        "and the contact-line pull by 2 rho(phi) / (rho_l + rho_g) [-]. "
+        "Its mean over the profile is 1, so the pressure jump is kept and "
+        "the force stays balanced by the pressure; in the gas side of the "
+        "band it is smaller by 2 rho_g / (rho_l + rho_g).");
       prm.declare_entry("Interface thickness",
                         "0",
                         Patterns::Double(0.),
@@ -1202,7 +1211,9 @@ namespace impinge
       surface_tension  = prm.get_double("Surface tension");
       semi_implicit_surface_tension =
         prm.get("Surface tension treatment") == "semi-implicit";
-      curvature_surface_force    = prm.get("Surface force") == "curvature";
+      curvature_surface_force = prm.get("Surface force") == "curvature";
+      density_scaled_surface_force =
+        prm.get_bool("Density-scaled surface force");
       interface_thickness        = prm.get_double("Interface thickness");
       interface_thickness_factor = prm.get_double("Interface thickness factor");
       mobility                   = prm.get_double("Mobility");

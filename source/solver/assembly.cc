@@ -50,12 +50,13 @@ namespace impinge
     struct FluidContext
     {
       double       rho_l, rho_g, mu_l, mu_g;
-      double       sigma;         ///< surface tension [N/m]
-      bool         semi_implicit; ///< capillary stress of phi_n + dt L T_n
-      bool         curvature;     ///< balanced force sigma kappa_h grad phi
-      double       epsilon;       ///< interface thickness [m]
-      double       gamma;         ///< regularisation velocity [m/s]
-      double       delta;         ///< regularisation of |grad phi| [1/m]
+      double       sigma;          ///< surface tension [N/m]
+      bool         semi_implicit;  ///< capillary stress of phi_n + dt L T_n
+      bool         curvature;      ///< balanced force sigma kappa_h grad phi
+      bool         density_scaled; ///< weight it with 2 rho / (rho_l + rho_g)
+      double       epsilon;        ///< interface thickness [m]
+      double       gamma;          ///< regularisation velocity [m/s]
+      double       delta;          ///< regularisation of |grad phi| [1/m]
       bool         supg;
       double       grad_div; ///< [-]
       double       backflow; ///< [-]
@@ -338,10 +339,18 @@ namespace impinge
                   stress -= T_old;
                   surface_force =
                     curvature_force(kappa[q], grad_x_phi_old, fc.sigma);
+                  if (fc.density_scaled)
+                    surface_force *=
+                      density_scaled_weight(was.phi, fc.rho_l, fc.rho_g);
                 }
             }
           else if (fc.curvature)
-            surface_force = curvature_force(kappa[q], grad_x_phi, fc.sigma);
+            {
+              surface_force = curvature_force(kappa[q], grad_x_phi, fc.sigma);
+              if (fc.density_scaled)
+                surface_force *=
+                  density_scaled_weight(now.phi, fc.rho_l, fc.rho_g);
+            }
           else
             stress += capillary_stress(grad_x_phi, fc.sigma, fc.delta, cs);
 
@@ -607,8 +616,15 @@ namespace impinge
           const Number           g_n = grad_x_phi * n_hat;
           for (unsigned int k = 0; k < dim; ++k)
             g_t[k] -= g_n * n_hat[k];
-          const Number pull =
+          Number pull =
             fc.sigma * (g_t * g_t) / sqrt(g_t * g_t + fc.delta * fc.delta);
+          // The density-scaled force has the pull sigma w(phi) |grad_t phi|,
+          // whose integral along the face is sigma again.
+          if (fc.density_scaled)
+            pull *=
+              fc.semi_implicit ?
+                Number(density_scaled_weight(fp.was.phi, fc.rho_l, fc.rho_g)) :
+                density_scaled_weight(fp.now.phi, fc.rho_l, fc.rho_g);
           for (unsigned int i = 0; i < x.size(); ++i)
             if (component[i] < Layout::displacement)
               {
@@ -878,6 +894,7 @@ namespace impinge
       c.sigma           = f.surface_tension;
       c.semi_implicit   = f.semi_implicit_surface_tension;
       c.curvature       = f.curvature_form();
+      c.density_scaled  = f.curvature_form() && f.density_scaled_surface_force;
       c.epsilon         = epsilon;
       c.gamma           = gamma;
       c.delta           = 1e-3 / epsilon;

@@ -157,6 +157,14 @@ namespace impinge
        * constant kappa_h the force is the gradient of sigma kappa_h phi,
        * which the pressure space holds). */
       bool curvature_surface_force = false;
+      /** Curvature form only: weight the force (and the contact-line pull)
+       * with 2 rho(phi) / (rho_l + rho_g), whose mean over phi in [0, 1] is
+       * 1. The force is still the gradient of a function of phi times
+       * sigma kappa_h, so the pressure balances it and the jump stays
+       * sigma kappa; in the gas tail of the profile it falls by
+       * 2 rho_g / (rho_l + rho_g), where the light phase would be
+       * accelerated most by the curvature error. */
+      bool density_scaled_surface_force = false;
       /** The curvature form is in use: chosen, and a surface tension to
        * act. */
       bool

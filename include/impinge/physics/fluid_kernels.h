@@ -263,6 +263,23 @@ namespace impinge
     }
 
     /**
+     * Weight of the density-scaled surface force, 2 rho(phi) / (rho_l +
+     * rho_g) with rho(phi) = rho_g + (rho_l - rho_g) phi, phi clipped to
+     * [0, 1] [-]. Its integral over phi in [0, 1] is 1: the weighted force
+     * sigma kappa w(phi) grad phi is the gradient of sigma kappa W(phi) with
+     * W(1) - W(0) = 1, the same jump as without the weight.
+     */
+    template <typename Number>
+    Number
+    density_scaled_weight(const Number &phi,
+                          const double  rho_l,
+                          const double  rho_g)
+    {
+      const Number c = phi < 0. ? Number(0.) : phi > 1. ? Number(1.) : phi;
+      return 2. * (rho_g + (rho_l - rho_g) * c) / (rho_l + rho_g);
+    }
+
+    /**
      * SUPG parameter of the momentum equation, tau = ((2 rho / dt)^2 +
      * (2 rho |a| / h)^2 + (4 mu / h^2)^2)^{-1/2} [m^3 s / kg], h the element
      * length divided by the velocity degree.
