@@ -15,12 +15,42 @@
 #include <impinge/solver/block_preconditioner.h>
 #include <impinge/solver/simulator.h>
 
+#include <Epetra_CrsMatrix.h>
 #include <Epetra_Map.h>
 #include <Teuchos_ParameterList.hpp>
 
 namespace impinge
 {
   using namespace dealii;
+
+  namespace
+  {
+    /**
+     * Calls f(column, value) for the stored entries of one locally owned
+     * row, through Epetra's view of the row. The row iterators of
+     * TrilinosWrappers::SparseMatrix (deal.II 9.4) size their caches by the
+     * number of columns of the whole matrix each time they enter a row, so
+     * a sweep over all rows with them costs O(rows x columns).
+     */
+    template <typename Visitor>
+    void
+    for_each_row_entry(const TrilinosWrappers::SparseMatrix &A,
+                       const types::global_dof_index         row,
+                       Visitor                             &&f)
+    {
+      const Epetra_CrsMatrix &M = A.trilinos_matrix();
+      const int               local_row =
+        M.LRID(static_cast<TrilinosWrappers::types::int_type>(row));
+      Assert(local_row >= 0, ExcMessage("The row is not locally owned."));
+      int     n_entries = 0;
+      double *values    = nullptr;
+      int    *columns   = nullptr;
+      M.ExtractMyRowView(local_row, n_entries, values, columns);
+      for (int k = 0; k < n_entries; ++k)
+        f(static_cast<types::global_dof_index>(M.ColMap().GID64(columns[k])),
+          values[k]);
+    }
+  } // namespace
 
   // ------------------------------------------------- BlockPreconditioner
   BlockPreconditioner::BlockPreconditioner(
@@ -79,13 +109,22 @@ namespace impinge
         // Rows of the fluid's mesh equation: no kinematic coupling to v
         // (A_uv = 0 there), so their Schur complement is A_uu itself.
         if (mesh_rows != nullptr)
-          for (const auto i : *mesh_rows)
-            {
-              auto a = Auu.begin(i);
-              for (auto it = auxiliary.begin(i); it != auxiliary.end(i);
-                   ++it, ++a)
-                it->value() = a->value();
-            }
+          {
+            // auxiliary is a copy of A_uu: same graph, same entry order.
+            std::vector<double> a;
+            for (const auto i : *mesh_rows)
+              {
+                a.clear();
+                for_each_row_entry(Auu, i, [&](const auto, const double v) {
+                  a.push_back(v);
+                });
+                unsigned int k = 0;
+                for_each_row_entry(auxiliary, i, [&](const auto, double &v) {
+                  v = a[k++];
+                });
+                Assert(k == a.size(), ExcInternalError());
+              }
+          }
         // Convection makes the fluid's velocity block nonsymmetric.
         use_ilu_v = fluid && parameters.fluid_velocity_preconditioner == "ilu";
         if (use_ilu_v)
@@ -320,9 +359,12 @@ namespace impinge
               row_columns.clear();
               for (unsigned int bj = 0; bj < Layout::n_blocks; ++bj)
                 {
-                  const auto &B = system_matrix.block(bi, bj);
-                  for (auto it = B.begin(row); it != B.end(row); ++it)
-                    row_columns.push_back(it->column() + offsets[bj]);
+                  for_each_row_entry(system_matrix.block(bi, bj),
+                                     row,
+                                     [&](const auto column, const double) {
+                                       row_columns.push_back(column +
+                                                             offsets[bj]);
+                                     });
                 }
               sp.add_entries(row_of(bi, row),
                              row_columns.begin(),
@@ -343,11 +385,12 @@ namespace impinge
             {
               cols.clear();
               vals.clear();
-              for (auto it = B.begin(row); it != B.end(row); ++it)
-                {
-                  cols.push_back(it->column() + offsets[bj]);
-                  vals.push_back(it->value());
-                }
+              for_each_row_entry(B,
+                                 row,
+                                 [&](const auto column, const double value) {
+                                   cols.push_back(column + offsets[bj]);
+                                   vals.push_back(value);
+                                 });
               if (!cols.empty())
                 monolithic_matrix.set(row_of(bi, row),
                                       cols.size(),
@@ -376,18 +419,20 @@ namespace impinge
         // One rank (checked when the parameters are read).
         DynamicSparsityPattern dsp(dofs.n_dofs(), dofs.n_dofs());
         for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
-          for (auto it = monolithic_matrix.begin(r);
-               it != monolithic_matrix.end(r);
-               ++it)
-            dsp.add(r, it->column());
+          for_each_row_entry(monolithic_matrix,
+                             r,
+                             [&](const auto column, const double) {
+                               dsp.add(r, column);
+                             });
         SparsityPattern sp;
         sp.copy_from(dsp);
         SparseMatrix<double> A(sp);
         for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
-          for (auto it = monolithic_matrix.begin(r);
-               it != monolithic_matrix.end(r);
-               ++it)
-            A.set(r, it->column(), it->value());
+          for_each_row_entry(monolithic_matrix,
+                             r,
+                             [&](const auto column, const double value) {
+                               A.set(r, column, value);
+                             });
         Vector<double> bb(dofs.n_dofs()), xx(dofs.n_dofs());
         for (types::global_dof_index r = 0; r < dofs.n_dofs(); ++r)
           bb[r] = b[r];
