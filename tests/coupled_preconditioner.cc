@@ -1,9 +1,11 @@
 // The block preconditioner of the monolithic fluid-solid system. A water
 // drop falls onto a soft elastic substrate (two-way coupling, harmonic mesh
 // motion, surface tension, gravity, planar), two steps on a small adaptive
-// mesh, solved three times: with MUMPS, and with FGMRES under the two
+// mesh, solved four times: with MUMPS, with FGMRES under the two
 // displacement couplings of the preconditioner (Linear solver/Displacement
-// coupling). Checked: the two FGMRES runs reach the direct solver's state
+// coupling), and with the full coupling and the nonsymmetric ML settings on
+// the displacement Schur complement (Linear solver/Displacement AMG).
+// Checked: the three FGMRES runs reach the direct solver's state
 // (the preconditioner only changes the iteration, not the solution), and the
 // back substitution of the full block factorisation (the fluid rows'
 // dependence on the mesh displacement) takes fewer FGMRES iterations than
@@ -11,6 +13,7 @@
 
 #include <impinge/solver/simulator.h>
 
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -22,7 +25,9 @@ using namespace impinge;
 namespace
 {
   std::string
-  input(const std::string &method, const std::string &coupling)
+  input(const std::string &method,
+        const std::string &coupling,
+        const std::string &amg)
   {
     return impinge_tests::drop_on_soft_substrate(
       false,
@@ -34,7 +39,7 @@ namespace
         method +
         "\n  set Relative tolerance = 1e-11\n"
         "  set Displacement coupling = " +
-        coupling +
+        coupling + "\n  set Displacement AMG = " + amg +
         "\nend\n"
         "subsection Output\n  set Directory = output_coupled_preconditioner\n"
         "  set Progress = false\nend\n");
@@ -49,18 +54,21 @@ main(int argc, char **argv)
 
   std::vector<TrilinosWrappers::MPI::BlockVector> states;
   std::vector<unsigned int>                       iterations;
-  for (const auto &[method, coupling] : {std::pair("direct", "full"),
-                                         std::pair("fgmres", "triangular"),
-                                         std::pair("fgmres", "full")})
+  const std::vector<std::array<std::string, 3>>   runs = {
+      {"direct", "full", "symmetric"},
+      {"fgmres", "triangular", "symmetric"},
+      {"fgmres", "full", "symmetric"},
+      {"fgmres", "full", "nonsymmetric"}};
+  for (const auto &[method, coupling, amg] : runs)
     {
       Parameters::All  parameters;
       ParameterHandler prm;
-      parameters.read_from_string(input(method, coupling), prm);
+      parameters.read_from_string(input(method, coupling, amg), prm);
       Simulator sim(parameters, MPI_COMM_WORLD);
       sim.run();
       states.push_back(sim.solution());
       iterations.push_back(sim.statistics().linear_iterations);
-      std::cerr << method << ", " << coupling << ": "
+      std::cerr << method << ", " << coupling << ", " << amg << ": "
                 << sim.statistics().newton_iterations << " Newton, "
                 << sim.statistics().linear_iterations << " linear" << std::endl;
     }
@@ -77,11 +85,14 @@ main(int argc, char **argv)
     return std::sqrt(Utilities::MPI::sum(d2, MPI_COMM_WORLD) /
                      Utilities::MPI::sum(n2, MPI_COMM_WORLD));
   };
-  for (unsigned int k = 1; k < 3; ++k)
+  const char *names[] = {"",
+                         "triangular",
+                         "full",
+                         "full, nonsymmetric displacement AMG"};
+  for (unsigned int k = 1; k < runs.size(); ++k)
     {
       std::cerr << "relative difference " << distance(k) << std::endl;
-      out << (k == 1 ? "triangular" : "full")
-          << ": state equals the direct solver's to 1e-6: "
+      out << names[k] << ": state equals the direct solver's to 1e-6: "
           << (distance(k) < 1e-6 ? "yes" : "NO") << std::endl;
     }
   out << "full needs fewer FGMRES iterations than triangular: "

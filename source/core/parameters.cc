@@ -582,6 +582,16 @@ namespace impinge
                         "mass-dominated, convective fluid block at Courant "
                         "numbers near 1) or ML AMG.");
       prm.declare_entry(
+        "Displacement AMG",
+        "symmetric",
+        Patterns::Selection("symmetric|nonsymmetric"),
+        "ML settings of the AMG on the displacement Schur complement: "
+        "symmetric (smoothed aggregation, Chebyshev smoother) or nonsymmetric "
+        "(Petrov-Galerkin smoothed aggregation, SSOR smoother). With fluid and "
+        "solid cells the operator is not symmetric (the mesh rows couple to "
+        "the interface columns one way); nonsymmetric keeps the iterations of "
+        "the droplet cases flat under refinement (doc/solver.md).");
+      prm.declare_entry(
         "Displacement coupling",
         "full",
         Patterns::Selection("triangular|full"),
@@ -611,6 +621,7 @@ namespace impinge
       amg_threshold                 = prm.get_double("AMG threshold");
       amg_smoother_sweeps           = prm.get_integer("AMG smoother sweeps");
       fluid_velocity_preconditioner = prm.get("Fluid velocity preconditioner");
+      displacement_amg              = prm.get("Displacement AMG");
       direct_fallback               = prm.get_bool("Direct fallback");
       displacement_coupling         = prm.get("Displacement coupling");
       prm.leave_subsection();

@@ -277,6 +277,14 @@ namespace impinge
        * "triangular" leaves the fluid rows' dependence on u (the ALE
        * geometry terms) out; "full" adds the back substitution for it. */
       std::string displacement_coupling = "full"; ///< triangular|full
+      /** ML settings of the AMG on the displacement Schur complement:
+       * "symmetric" is smoothed aggregation with a Chebyshev smoother,
+       * "nonsymmetric" Petrov-Galerkin smoothed aggregation with SSOR. With
+       * fluid and solid cells S is not symmetric (the mesh rows couple to
+       * the interface columns one way); where the mesh rows are much
+       * stiffer than the solid's (the seed case) the nonsymmetric settings
+       * keep the iterations flat (doc/solver.md, section 8). */
+      std::string displacement_amg = "symmetric"; ///< symmetric|nonsymmetric
       /** Solve a Newton step with the direct solver when the Krylov method
        * reaches its iteration limit. */
       bool direct_fallback = false;
