@@ -133,11 +133,10 @@ namespace impinge
           build_amg(amg_first, Avv, false, !fluid);
         // With fluid and solid cells S is not symmetric: the mesh rows take
         // the interface displacement as data (they couple to the interface
-        // columns), the interface rows do not couple back. In the seed case,
-        // where the mesh rows are much stiffer than the solid's, ML's
-        // Chebyshev smoother on this S let the FGMRES count at R/64 grow
+        // columns), the interface rows do not couple back. In the seed case
+        // ML's Chebyshev smoother on this S let the FGMRES count at R/64 grow
         // from 25 to 180 per Newton step as the air cushion loaded the
-        // substrate; SSOR with Petrov-Galerkin aggregation keeps it at 16-18
+        // substrate; SSOR with Petrov-Galerkin aggregation keeps it at 14-21
         // (doc/solver.md, section 8).
         build_amg(amg_second,
                   auxiliary,

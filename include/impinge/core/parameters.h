@@ -281,9 +281,9 @@ namespace impinge
        * "symmetric" is smoothed aggregation with a Chebyshev smoother,
        * "nonsymmetric" Petrov-Galerkin smoothed aggregation with SSOR. With
        * fluid and solid cells S is not symmetric (the mesh rows couple to
-       * the interface columns one way); where the mesh rows are much
-       * stiffer than the solid's (the seed case) the nonsymmetric settings
-       * keep the iterations flat (doc/solver.md, section 8). */
+       * the interface columns one way); in the two-way seed case the
+       * nonsymmetric settings keep the iterations flat under refinement,
+       * in Turek-Hron FSI2 they need more (doc/solver.md, section 8). */
       std::string displacement_amg = "symmetric"; ///< symmetric|nonsymmetric
       /** Solve a Newton step with the direct solver when the Krylov method
        * reaches its iteration limit. */
