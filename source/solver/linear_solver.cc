@@ -110,19 +110,35 @@ namespace impinge
         // (A_uv = 0 there), so their Schur complement is A_uu itself.
         if (mesh_rows != nullptr)
           {
-            // auxiliary is a copy of A_uu: same graph, same entry order.
-            std::vector<double> a;
+            // auxiliary is a copy of A_uu: same graph, same entry order, so
+            // the row views can be copied into each other (Epetra's view of
+            // a row gives writable values also through a const matrix).
+            const Epetra_CrsMatrix &source = Auu.trilinos_matrix();
+            const Epetra_CrsMatrix &target = auxiliary.trilinos_matrix();
             for (const auto i : *mesh_rows)
               {
-                a.clear();
-                for_each_row_entry(Auu, i, [&](const auto, const double v) {
-                  a.push_back(v);
-                });
-                unsigned int k = 0;
-                for_each_row_entry(auxiliary, i, [&](const auto, double &v) {
-                  v = a[k++];
-                });
-                Assert(k == a.size(), ExcInternalError());
+                const int local_row = source.LRID(
+                  static_cast<TrilinosWrappers::types::int_type>(i));
+                Assert(local_row >= 0 &&
+                         local_row ==
+                           target.LRID(
+                             static_cast<TrilinosWrappers::types::int_type>(i)),
+                       ExcMessage("The row is not locally owned."));
+                int     n_source = 0, n_target = 0;
+                double *source_values = nullptr, *target_values = nullptr;
+                int    *source_columns = nullptr, *target_columns = nullptr;
+                source.ExtractMyRowView(local_row,
+                                        n_source,
+                                        source_values,
+                                        source_columns);
+                target.ExtractMyRowView(local_row,
+                                        n_target,
+                                        target_values,
+                                        target_columns);
+                AssertDimension(n_source, n_target);
+                std::copy(source_values,
+                          source_values + n_source,
+                          target_values);
               }
           }
         // Convection makes the fluid's velocity block nonsymmetric.
