@@ -5,7 +5,9 @@
 //   sigma |g| (planar) and 2 sigma |g| (axisymmetric, hoop direction);
 // - the semi-implicit capillary stress adds dt sigma |g| L P: nothing for
 //   a normal velocity gradient, all of a tangential or hoop one;
-// - the regularisation flux vanishes on the equilibrium profile;
+// - the regularisation flux vanishes on the equilibrium profile; the
+//   recovered normal's length in it is the pointwise normal's on the
+//   profile and fades in the tails;
 // - the profile distance inverts the equilibrium profile; the curvature
 //   of the normal field of a circle (planar) and a sphere (axisymmetric,
 //   hoop term n_r / r) is 1/R and 2/R; the curvature force is
@@ -347,5 +349,35 @@ main(int argc, char **argv)
         << (std::abs(mean - 1.) < 1e-12 ? "yes" : "NO")
         << ", gas value: " << (gas < 1e-15 ? "yes" : "NO")
         << ", clipped: " << (clipped < 1e-15 ? "yes" : "NO") << std::endl;
+  }
+
+  // The length of the recovered normal in the regularisation flux equals
+  // that of the pointwise normal -grad phi / |grad phi|_delta on the
+  // equilibrium profile, is 1 in the band and fades to 0 in the tails.
+  {
+    using FluidKernels::recovered_normal_length;
+    const double epsilon = 0.01, delta = 1e-3 / epsilon;
+    double       worst = 0.;
+    for (double d = -20. * epsilon; d <= 20. * epsilon; d += 0.1 * epsilon)
+      {
+        const double phi  = FluidKernels::interface_profile(d, epsilon);
+        const double grad = phi * (1. - phi) / epsilon;
+        worst =
+          std::max(worst,
+                   std::abs(recovered_normal_length(phi, delta * epsilon) -
+                            grad / std::sqrt(grad * grad + delta * delta)));
+      }
+    const double band = recovered_normal_length(0.5, delta * epsilon);
+    const double tail = recovered_normal_length(1e-6, delta * epsilon);
+    out << "recovered normal length: that of the pointwise normal on the "
+        << "profile: " << (worst < 1e-12 ? "yes" : "NO")
+        << ", 1 in the band: " << (std::abs(band - 1.) < 1e-5 ? "yes" : "NO")
+        << ", faded in the tail: " << (tail < 1.01e-3 ? "yes" : "NO")
+        << ", outside [0, 1]: "
+        << (recovered_normal_length(-0.1, delta * epsilon) == 0. &&
+                recovered_normal_length(1.1, delta * epsilon) == 0. ?
+              "yes" :
+              "NO")
+        << std::endl;
   }
 }

@@ -407,9 +407,11 @@ namespace impinge
           // The recovered normal of the curvature form is smooth along the
           // interface, where the pointwise one of the steep phi_n has
           // grid-scale errors that the regularisation would imprint on the
-          // shape.
+          // shape. It fades in the tails of the profile as the pointwise one
+          // does (recovered_normal_length).
           if (fc.curvature)
-            n_old = -nodal_normal[q];
+            n_old = -nodal_normal[q] *
+                    recovered_normal_length(was.phi, fc.delta * fc.epsilon);
           const Tensor<1, dim, Number> flux = regularisation_flux(
             now.phi, grad_m_phi, n_old, fc.gamma, fc.epsilon);
 

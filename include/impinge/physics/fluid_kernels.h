@@ -183,6 +183,28 @@ namespace impinge
     }
 
     /**
+     * Length of the recovered normal in the regularisation flux,
+     * p / (p^2 + c^2)^{1/2} with p = phi (1 - phi) and c = delta epsilon.
+     * The recovered normal of the curvature form is a unit vector wherever
+     * the profile distance is not clipped, |d| < 13.8 epsilon, also in the
+     * tails of the profile where phi is set by numerical diffusion. There
+     * the net flux gamma phi (1 - phi) (1 - 1/|grad d|) grad d of the
+     * regularisation is anti-diffusive where the tail is flatter than the
+     * profile (|grad d| < 1), so a local maximum of phi grows (in the
+     * sessile drop, a filament of phi = 0.07 on the axis 0.7 mm above the
+     * apex after 60 ms). The pointwise normal -grad phi / |grad phi|_delta
+     * fades in the tails by delta; on the profile, |grad phi| = p / epsilon,
+     * its length is this factor, which gives the recovered normal the same
+     * fade: 1 - 8e-6 at phi = 1/2 (c = 1e-3), 0.71 at p = c, p / c below.
+     */
+    inline double
+    recovered_normal_length(const double phi, const double c)
+    {
+      const double p = std::max(phi * (1. - phi), 0.);
+      return p / std::sqrt(p * p + c * c);
+    }
+
+    /**
      * Signed distance to the interface (positive in the liquid) that the
      * equilibrium profile phi = 1/(1 + exp(-d/epsilon)) gives, d = epsilon
      * ln(phi/(1 - phi)) [m]; phi is clipped to [1e-6, 1 - 1e-6], so d is

@@ -1,0 +1,162 @@
+#!/usr/bin/python3
+"""The sessile drop of prm/sessile_drop.prm against its static solution.
+
+Usage: contrib/sessile_drop.py [output folder] [figure]
+The output folder defaults to output_sessile_drop (where the case file
+writes from the project root), the figure to doc/figures/sessile_drop.png.
+
+The static solution is the Young-Laplace shape of the drop's volume under
+gravity with the 90 degree contact angle: the curvature
+d(psi)/ds + sin(psi)/r = 2/b + (rho_l - rho_g) g z / sigma, z measured down
+from the apex, integrated in arc length s from the apex (RK4) to psi = 90
+degrees, with the apex radius b found by bisection so that the volume is
+the hemisphere's. Its load on the substrate is the weight of the fluid.
+The script uses only the standard library and matplotlib.
+
+From the run's time_series.csv the script prints, beside the static
+solution: the load (interface_force_y), the drop of the liquid's centroid
+from its value at t = 0 (the diffuse profile shifts the centroid of phi
+from the sharp shape's by a nearly constant amount, so the shift is
+compared, and so is the wetted radius's change), the fluid's kinetic energy and its largest
+radial speed.
+"""
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+# prm/sessile_drop.prm
+R = 1e-3            # drop radius [m] (hemisphere)
+RHO_L, RHO_G = 1000.0, 1.0  # [kg/m^3]
+SIGMA = 0.07        # [N/m]
+G = 10.0            # [m/s^2]
+WIDTH, HEIGHT = 2.5e-3, 2.5e-3  # fluid box [m]
+
+
+def young_laplace(b, n_steps=4000):
+    """Integrates the shape of apex radius b to psi = 90 degrees.
+
+    Returns the contact radius, the height, the volume and the height of
+    the centroid above the substrate."""
+    c = (RHO_L - RHO_G) * G / SIGMA
+    ds = 3.0 * R / n_steps
+
+    def rhs(y):
+        r, z, psi, vol, mom = y
+        sin_over_r = math.sin(psi) / r if r > 1e-9 * R else 1.0 / b
+        return (math.cos(psi), math.sin(psi), 2.0 / b + c * z - sin_over_r,
+                math.pi * r * r * math.sin(psi),
+                math.pi * r * r * z * math.sin(psi))
+
+    y = (1e-9 * R, 0.0, 1e-9 * R / b, 0.0, 0.0)
+    for _ in range(n_steps):
+        k1 = rhs(y)
+        k2 = rhs(tuple(a + 0.5 * ds * k for a, k in zip(y, k1)))
+        k3 = rhs(tuple(a + 0.5 * ds * k for a, k in zip(y, k2)))
+        k4 = rhs(tuple(a + ds * k for a, k in zip(y, k3)))
+        y_new = tuple(a + ds / 6.0 * (p + 2 * q + 2 * s + t)
+                      for a, p, q, s, t in zip(y, k1, k2, k3, k4))
+        if y_new[2] >= 0.5 * math.pi:
+            # linear interpolation to psi = 90 degrees
+            w = (0.5 * math.pi - y[2]) / (y_new[2] - y[2])
+            y = tuple(a + w * (n - a) for a, n in zip(y, y_new))
+            r, z, _, vol, mom = y
+            return r, z, vol, z - mom / vol
+        y = y_new
+    raise RuntimeError("the shape did not reach 90 degrees")
+
+
+def static_solution():
+    volume = 2.0 / 3.0 * math.pi * R ** 3
+    lo, hi = 0.5 * R, 3.0 * R
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        if young_laplace(mid)[2] > volume:
+            hi = mid
+        else:
+            lo = mid
+    b = 0.5 * (lo + hi)
+    r, h, _, zc = young_laplace(b)
+    return {"apex radius": b, "contact radius": r, "height": h,
+            "centroid": zc}
+
+
+def weight(liquid_volume):
+    """Weight of the fluid [N]: the liquid of the run's phase field (the
+    diffuse profile holds about 1 % more than the sharp hemisphere) and the
+    air of the rest of the box."""
+    fluid_volume = math.pi * WIDTH ** 2 * HEIGHT
+    return G * (RHO_L * liquid_volume
+                + RHO_G * (fluid_volume - liquid_volume))
+
+
+def main():
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    folder = sys.argv[1] if len(sys.argv) > 1 else os.path.join(
+        root, "output_sessile_drop")
+    figure = sys.argv[2] if len(sys.argv) > 2 else os.path.join(
+        root, "doc", "figures", "sessile_drop.png")
+    s = static_solution()
+    print("static solution (Young-Laplace, 90 degrees):")
+    print("  apex radius %.4e m, contact radius %.4e m, height %.4e m"
+          % (s["apex radius"], s["contact radius"], s["height"]))
+    print("  centroid %.4e m (hemisphere %.4e m, shift %.3e m)"
+          % (s["centroid"], 3 * R / 8, s["centroid"] - 3 * R / 8))
+
+    with open(os.path.join(folder, "time_series.csv")) as f:
+        rows = list(csv.DictReader(f))
+    s["weight"] = weight(float(rows[0]["liquid_volume"]))
+    print("  weight of the fluid %.4e N" % s["weight"])
+    t = [float(r["time"]) for r in rows]
+    load = [-float(r["interface_force_y"]) for r in rows]
+    yc = [float(r["centroid_y"]) for r in rows]
+    shift = [y - yc[0] for y in yc]
+    rw = [float(r["wetted_radius"]) for r in rows]
+    rw_shift = [x - rw[0] for x in rw]
+    rw_static = s["contact radius"] - R
+    ke = [float(r["fluid_kinetic_energy"]) for r in rows]
+    vr = [float(r["max_radial_velocity"]) for r in rows]
+
+    print("%9s %11s %9s %13s %9s %12s %12s" %
+          ("t [ms]", "load [N]", "/weight", "shift/static", "dr_w [um]",
+           "E_kin [J]", "max v_r"))
+    n = len(rows)
+    for k in sorted(set([1] + list(range(0, n, max(1, n // 10))) + [n - 1])):
+        if t[k] <= 0.:
+            continue
+        print("%9.2f %11.4e %9.4f %13.3f %9.1f %12.3e %12.3e" %
+              (1e3 * t[k], load[k], load[k] / s["weight"],
+               shift[k] / (s["centroid"] - 3 * R / 8), 1e6 * rw_shift[k], ke[k],
+               vr[k]))
+
+    fig, ax = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+    ms = [1e3 * x for x in t]
+    ax[0, 0].plot(ms[1:], [x / s["weight"] for x in load[1:]])
+    ax[0, 0].axhline(1.0, color="k", lw=0.8, ls="--")
+    ax[0, 0].set_ylabel("load / weight of the fluid")
+    ax[0, 1].plot(ms, [1e6 * x for x in shift], label="impinge")
+    ax[0, 1].axhline(1e6 * (s["centroid"] - 3 * R / 8), color="k", lw=0.8,
+                     ls="--", label="Young-Laplace")
+    ax[0, 1].set_ylabel("centroid shift [um]")
+    ax[0, 1].legend()
+    ax[1, 0].semilogy(ms[1:], ke[1:])
+    ax[1, 0].set_ylabel("fluid kinetic energy [J]")
+    ax[1, 1].plot(ms, [1e6 * x for x in rw_shift], label="impinge")
+    ax[1, 1].axhline(1e6 * rw_static, color="k", lw=0.8, ls="--",
+                     label="Young-Laplace")
+    ax[1, 1].set_ylabel("wetted radius - its initial value [um]")
+    ax[1, 1].legend()
+    for a in ax[1]:
+        a.set_xlabel("t [ms]")
+    fig.suptitle("Sessile drop, R = 1 mm, Bond 0.14, on an elastic substrate")
+    fig.tight_layout()
+    fig.savefig(figure, dpi=120)
+    print("wrote", figure)
+
+
+if __name__ == "__main__":
+    main()
