@@ -17,8 +17,8 @@ From the run's time_series.csv the script prints, beside the static
 solution: the load (interface_force_y), the drop of the liquid's centroid
 from its value at t = 0 (the diffuse profile shifts the centroid of phi
 from the sharp shape's by a nearly constant amount, so the shift is
-compared, and so is the wetted radius's change), the fluid's kinetic energy and its largest
-radial speed.
+compared, and so is the wetted radius's change), the fluid's kinetic
+energy and its largest radial speed.
 """
 import csv
 import math
