@@ -380,4 +380,33 @@ main(int argc, char **argv)
               "NO")
         << std::endl;
   }
+
+  // The contact-line pull integrates to sigma across the equilibrium
+  // profile, with the density-scaled weight as in the assembly; with the
+  // capillary stress's delta as its regularisation it would not.
+  {
+    using FluidKernels::contact_line_pull;
+    using FluidKernels::density_scaled_weight;
+    const double epsilon = 0.01, sigma = 0.07, dd = 1e-3 * epsilon;
+    double       with_pull_delta = 0., with_delta = 0.;
+    for (double d = -40. * epsilon; d <= 40. * epsilon; d += dd)
+      {
+        const double   phi = FluidKernels::interface_profile(d, epsilon);
+        Tensor<1, dim> g_t;
+        g_t[0]         = phi * (1. - phi) / epsilon;
+        const double w = density_scaled_weight(phi, 1000., 1.);
+        with_pull_delta +=
+          w * contact_line_pull(g_t, sigma, 1e-6 / epsilon) * dd / sigma;
+        with_delta +=
+          w * contact_line_pull(g_t, sigma, 1e-3 / epsilon) * dd / sigma;
+      }
+    out << "contact-line pull across the profile / sigma: "
+        << std::setprecision(6) << with_pull_delta
+        << " (with the stress's delta: " << std::setprecision(4) << with_delta
+        << "), zero where phi is flat: "
+        << (contact_line_pull(Tensor<1, dim>(), sigma, 1e-6 / epsilon) == 0. ?
+              "yes" :
+              "NO")
+        << std::endl;
+  }
 }

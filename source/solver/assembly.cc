@@ -49,24 +49,25 @@ namespace impinge
     /** Data of one step that the fluid residual needs (doc/fluid.md). */
     struct FluidContext
     {
-      double       rho_l, rho_g, mu_l, mu_g;
-      double       sigma;          ///< surface tension [N/m]
-      bool         semi_implicit;  ///< capillary stress of phi_n + dt L T_n
-      bool         curvature;      ///< balanced force sigma kappa_h grad phi
-      bool         density_scaled; ///< weight it with 2 rho / (rho_l + rho_g)
-      double       epsilon;        ///< interface thickness [m]
-      double       gamma;          ///< regularisation velocity [m/s]
-      double       delta;          ///< regularisation of |grad phi| [1/m]
-      bool         supg;
-      double       grad_div; ///< [-]
-      double       backflow; ///< [-]
-      double       p_open;   ///< [Pa]
-      double       phi_inflow;
-      bool         mesh_rows;  ///< assemble the harmonic mesh equation
-      double       mesh_scale; ///< rho_l h_f^2 / dt [kg/(m s)]
-      double       finest_h;   ///< h_f: finest cell edge [m]
-      double       mesh_chi;   ///< size exponent of the mesh stiffness [-]
-      double       mesh_beta;  ///< Jacobian exponent of the mesh stiffness [-]
+      double rho_l, rho_g, mu_l, mu_g;
+      double sigma;          ///< surface tension [N/m]
+      bool   semi_implicit;  ///< capillary stress of phi_n + dt L T_n
+      bool   curvature;      ///< balanced force sigma kappa_h grad phi
+      bool   density_scaled; ///< weight it with 2 rho / (rho_l + rho_g)
+      double epsilon;        ///< interface thickness [m]
+      double gamma;          ///< regularisation velocity [m/s]
+      double delta;          ///< regularisation of |grad phi| [1/m]
+      double pull_delta;     ///< regularisation of the contact-line pull [1/m]
+      bool   supg;
+      double grad_div; ///< [-]
+      double backflow; ///< [-]
+      double p_open;   ///< [Pa]
+      double phi_inflow;
+      bool   mesh_rows;  ///< assemble the harmonic mesh equation
+      double mesh_scale; ///< rho_l h_f^2 / dt [kg/(m s)]
+      double finest_h;   ///< h_f: finest cell edge [m]
+      double mesh_chi;   ///< size exponent of the mesh stiffness [-]
+      double mesh_beta;  ///< Jacobian exponent of the mesh stiffness [-]
       unsigned int velocity_degree;
 
       template <typename Number>
@@ -611,15 +612,15 @@ namespace impinge
           // leaves where phi is flat: divergence-free in the cells, where
           // the curvature form has no such term, it would load the whole
           // face with sigma delta (and |g_t|_delta - delta still with
-          // sigma delta over the band, 1 % of the pull).
+          // sigma delta over the band, 1 % of the pull). Its own
+          // regularisation is far smaller than delta (contact_line_pull).
           Tensor<1, dim, Number> n_hat = nds;
           n_hat /= sqrt(nds * nds);
           Tensor<1, dim, Number> g_t = grad_x_phi;
           const Number           g_n = grad_x_phi * n_hat;
           for (unsigned int k = 0; k < dim; ++k)
             g_t[k] -= g_n * n_hat[k];
-          Number pull =
-            fc.sigma * (g_t * g_t) / sqrt(g_t * g_t + fc.delta * fc.delta);
+          Number pull = contact_line_pull(g_t, fc.sigma, fc.pull_delta);
           // The density-scaled force has the pull sigma w(phi) |grad_t phi|,
           // whose integral along the face is sigma again.
           if (fc.density_scaled)
@@ -900,6 +901,7 @@ namespace impinge
       c.epsilon         = epsilon;
       c.gamma           = gamma;
       c.delta           = 1e-3 / epsilon;
+      c.pull_delta      = 1e-6 / epsilon;
       c.supg            = f.supg;
       c.grad_div        = f.grad_div;
       c.backflow        = f.backflow;

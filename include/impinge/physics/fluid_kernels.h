@@ -302,6 +302,31 @@ namespace impinge
     }
 
     /**
+     * Pull of the contact line on a substrate face per unit area, with the
+     * tangential part @p g_t of grad phi on the face [N/m^2]:
+     * sigma |g_t|^2 / (|g_t|^2 + c^2)^{1/2}. Across the profile it must
+     * integrate to sigma, the line force that balances the Laplace push on
+     * the wetted area; the small @p c [1/m] only keeps the derivative
+     * bounded where g_t vanishes. It has to be much smaller than the
+     * delta of the capillary stress: with c = delta = 1e-3/epsilon the
+     * tails of the profile (phi (1 - phi) < 1e-3) lose 0.2 % of the pull
+     * (twice that on the liquid side with the density-scaled weight),
+     * which on the sessile drop is 4 % of its weight, independent of the
+     * mesh. The square over the regularised length leaves no isotropic
+     * sigma c where phi is flat.
+     */
+    template <typename Number>
+    Number
+    contact_line_pull(const Tensor<1, dim, Number> &g_t,
+                      const double                  sigma,
+                      const double                  c)
+    {
+      using std::sqrt;
+      const Number g2 = g_t * g_t;
+      return sigma * g2 / sqrt(g2 + c * c);
+    }
+
+    /**
      * SUPG parameter of the momentum equation, tau = ((2 rho / dt)^2 +
      * (2 rho |a| / h)^2 + (4 mu / h^2)^2)^{-1/2} [m^3 s / kg], h the element
      * length divided by the velocity degree.
