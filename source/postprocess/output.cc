@@ -872,10 +872,14 @@ namespace impinge
               << (energy_error < 1e-6 ? "yes" : "NO") << '\n';
         if (!prm.boundary_conditions.absorbing.empty() && !quasi_static)
           {
-            if (s.external_work + s.initial_energy > 0.)
+            // The input is everything the solid received: its initial
+            // energy, the work of the boundary loads and, in coupled runs,
+            // the net work of the fluid, which there is most of it.
+            const double input = s.external_work + s.initial_energy +
+                                 (has_fluid ? s.interface_work : 0.);
+            if (input > 0.)
               out << "absorbed fraction of the input energy: " << std::fixed
-                  << std::setprecision(3)
-                  << s.absorbed_energy / (s.external_work + s.initial_energy)
+                  << std::setprecision(3) << s.absorbed_energy / input
                   << std::defaultfloat << '\n';
             out << "time of peak absorbed power [s]: "
                 << sci(s.time_of_peak_absorbed_power, 3) << '\n';

@@ -15,6 +15,8 @@
 #include <impinge/solver/block_preconditioner.h>
 #include <impinge/solver/simulator.h>
 
+#include <algorithm>
+
 #include <Epetra_CrsMatrix.h>
 #include <Epetra_Map.h>
 #include <Teuchos_ParameterList.hpp>
@@ -25,6 +27,29 @@ namespace impinge
 
   namespace
   {
+    /** Epetra's view of one locally owned row: its stored entries, with
+     * column indices local to the matrix's column map. The values are
+     * writable also through a const matrix. */
+    struct RowView
+    {
+      int     n_entries = 0;
+      double *values    = nullptr;
+      int    *columns   = nullptr;
+    };
+
+    RowView
+    row_view(const TrilinosWrappers::SparseMatrix &A,
+             const types::global_dof_index         row)
+    {
+      const Epetra_CrsMatrix &M = A.trilinos_matrix();
+      const int               local_row =
+        M.LRID(static_cast<TrilinosWrappers::types::int_type>(row));
+      Assert(local_row >= 0, ExcMessage("The row is not locally owned."));
+      RowView view;
+      M.ExtractMyRowView(local_row, view.n_entries, view.values, view.columns);
+      return view;
+    }
+
     /**
      * Calls f(column, value) for the stored entries of one locally owned
      * row, through Epetra's view of the row. The row iterators of
@@ -38,17 +63,12 @@ namespace impinge
                        const types::global_dof_index         row,
                        Visitor                             &&f)
     {
-      const Epetra_CrsMatrix &M = A.trilinos_matrix();
-      const int               local_row =
-        M.LRID(static_cast<TrilinosWrappers::types::int_type>(row));
-      Assert(local_row >= 0, ExcMessage("The row is not locally owned."));
-      int     n_entries = 0;
-      double *values    = nullptr;
-      int    *columns   = nullptr;
-      M.ExtractMyRowView(local_row, n_entries, values, columns);
-      for (int k = 0; k < n_entries; ++k)
-        f(static_cast<types::global_dof_index>(M.ColMap().GID64(columns[k])),
-          values[k]);
+      const RowView           view = row_view(A, row);
+      const Epetra_CrsMatrix &M    = A.trilinos_matrix();
+      for (int k = 0; k < view.n_entries; ++k)
+        f(static_cast<types::global_dof_index>(
+            M.ColMap().GID64(view.columns[k])),
+          view.values[k]);
     }
   } // namespace
 
@@ -113,32 +133,19 @@ namespace impinge
             // auxiliary is a copy of A_uu: same graph, same entry order, so
             // the row views can be copied into each other (Epetra's view of
             // a row gives writable values also through a const matrix).
-            const Epetra_CrsMatrix &source = Auu.trilinos_matrix();
-            const Epetra_CrsMatrix &target = auxiliary.trilinos_matrix();
             for (const auto i : *mesh_rows)
               {
-                const int local_row = source.LRID(
-                  static_cast<TrilinosWrappers::types::int_type>(i));
-                Assert(local_row >= 0 &&
-                         local_row ==
-                           target.LRID(
-                             static_cast<TrilinosWrappers::types::int_type>(i)),
-                       ExcMessage("The row is not locally owned."));
-                int     n_source = 0, n_target = 0;
-                double *source_values = nullptr, *target_values = nullptr;
-                int    *source_columns = nullptr, *target_columns = nullptr;
-                source.ExtractMyRowView(local_row,
-                                        n_source,
-                                        source_values,
-                                        source_columns);
-                target.ExtractMyRowView(local_row,
-                                        n_target,
-                                        target_values,
-                                        target_columns);
-                AssertDimension(n_source, n_target);
-                std::copy(source_values,
-                          source_values + n_source,
-                          target_values);
+                const RowView source = row_view(Auu, i);
+                const RowView target = row_view(auxiliary, i);
+                AssertDimension(source.n_entries, target.n_entries);
+                Assert(std::equal(source.columns,
+                                  source.columns + source.n_entries,
+                                  target.columns),
+                       ExcMessage("A_uu and its copy differ in a row's "
+                                  "columns."));
+                std::copy(source.values,
+                          source.values + source.n_entries,
+                          target.values);
               }
           }
         // Convection makes the fluid's velocity block nonsymmetric.

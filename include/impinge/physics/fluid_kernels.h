@@ -191,11 +191,11 @@ namespace impinge
      * the net flux gamma phi (1 - phi) (1 - 1/|grad d|) grad d of the
      * regularisation is anti-diffusive where the tail is flatter than the
      * profile (|grad d| < 1), so a local maximum of phi grows (in the
-     * sessile drop, a filament of phi = 0.07 on the axis 0.7 mm above the
-     * apex after 60 ms). The pointwise normal -grad phi / |grad phi|_delta
-     * fades in the tails by delta; on the profile, |grad phi| = p / epsilon,
-     * its length is this factor, which gives the recovered normal the same
-     * fade: 1 - 8e-6 at phi = 1/2 (c = 1e-3), 0.71 at p = c, p / c below.
+     * sessile drop, a filament of phi = 0.07-0.10 on the axis 0.7 mm above
+     * the apex after 50-70 ms). The pointwise normal -grad phi / |grad
+     * phi|_delta fades in the tails by delta; on the profile, |grad phi| = p /
+     * epsilon, its length is this factor, which gives the recovered normal the
+     * same fade: 1 - 8e-6 at phi = 1/2 (c = 1e-3), 0.71 at p = c, p / c below.
      */
     inline double
     recovered_normal_length(const double phi, const double c)
