@@ -309,11 +309,11 @@ namespace impinge
      * the wetted area; the small @p c [1/m] only keeps the derivative
      * bounded where g_t vanishes. It has to be much smaller than the
      * delta of the capillary stress: with c = delta = 1e-3/epsilon the
-     * tails of the profile (phi (1 - phi) < 1e-3) lose 0.2 % of the pull
-     * (twice that on the liquid side with the density-scaled weight),
-     * which on the sessile drop is 4 % of its weight, independent of the
-     * mesh. The square over the regularised length leaves no isotropic
-     * sigma c where phi is flat.
+     * tails of the profile (phi (1 - phi) < 1e-3) lose 2e-3 of the pull
+     * (with the density-scaled weight all of it on the liquid side), which
+     * on the sessile drop is 4 % of its weight, whatever the mesh. The square
+     * over the regularised length leaves no isotropic sigma c where phi is
+     * flat.
      */
     template <typename Number>
     Number
