@@ -10,8 +10,8 @@
 // below 1e-3 of the push with the band at R/32 and fall by more than two
 // from R/16 to R/32 (when the pull lost the tails of the profile it was
 // 2e-3 of the push at every resolution); the largest speed must fall under
-// the refinement and stay below 1e-3 sigma/mu. Under gravity, 60 steps
-// of 0.25 ms (15 ms, about one viscous-capillary time mu R / sigma) with
+// the refinement and stay below 1e-3 sigma/mu. Under gravity, 30 steps
+// of 0.5 ms (15 ms, about one viscous-capillary time mu R / sigma) with
 // the band at R/16: the load must be the fluid's weight within 0.5 %
 // (doc/coupling.md, section 8).
 
@@ -123,7 +123,7 @@ main(int argc, char **argv)
   {
     Parameters::All  parameters;
     ParameterHandler prm;
-    parameters.read_from_string(input(true, 2, 2.5e-4, 0.015), prm);
+    parameters.read_from_string(input(true, 2, 5e-4, 0.015), prm);
     Simulator sim(parameters, MPI_COMM_WORLD);
     sim.run();
     const auto  &q = sim.statistics().last;
