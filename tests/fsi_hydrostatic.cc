@@ -35,6 +35,7 @@
 
 using namespace dealii;
 using namespace impinge;
+using impinge_tests::check;
 
 namespace
 {
@@ -97,12 +98,6 @@ namespace
                 largest = std::max(largest, uk.norm());
             }
     return Utilities::MPI::max(largest, MPI_COMM_WORLD);
-  }
-
-  const char *
-  check(const bool ok)
-  {
-    return ok ? "yes" : "NO";
   }
 } // namespace
 

@@ -27,6 +27,7 @@
 
 using namespace dealii;
 using namespace impinge;
+using impinge_tests::check;
 
 namespace
 {
@@ -74,12 +75,6 @@ namespace
       << "subsection Output\n  set Directory = output_sessile_drop\n"
       << "  set Progress = false\nend\n";
     return s.str();
-  }
-
-  const char *
-  check(const bool ok)
-  {
-    return ok ? "yes" : "NO";
   }
 } // namespace
 

@@ -71,6 +71,13 @@ namespace impinge_tests
       << rest;
     return s.str();
   }
+
+  /** The answer of an assertion in the expected output. */
+  inline const char *
+  check(const bool ok)
+  {
+    return ok ? "yes" : "NO";
+  }
 } // namespace impinge_tests
 
 #endif
