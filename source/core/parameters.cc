@@ -1336,6 +1336,25 @@ namespace impinge
                         Patterns::Integer(0, 255),
                         "Boundary id of the substrate surface, where the wall "
                         "pressure, force and wetted radius are measured.");
+      prm.declare_entry("Checkpoint interval",
+                        "0",
+                        Patterns::Integer(0),
+                        "Write a checkpoint into <Directory>/checkpoint every "
+                        "N steps and at the end of the run [-]: the mesh, "
+                        "the time levels of the solution, the step size, the "
+                        "run statistics and the length of the CSV files. "
+                        "The previous checkpoint is replaced only once the "
+                        "new one is complete. 0: none.");
+      prm.declare_entry("Resume",
+                        "false",
+                        Patterns::Bool(),
+                        "Continue the run from the checkpoint in "
+                        "<Directory> (written with <Checkpoint interval>): "
+                        "the CSV files are cut back to the checkpoint and "
+                        "continued, the .pvd record is kept. The mesh, "
+                        "elements and geometry must be those of the run "
+                        "that wrote it; time stepping, output, solver and "
+                        "<End time> may change. Any number of MPI ranks.");
       prm.leave_subsection();
     }
 
@@ -1343,14 +1362,16 @@ namespace impinge
     Output::parse_parameters(ParameterHandler &prm)
     {
       prm.enter_subsection("Output");
-      directory     = prm.get("Directory");
-      step_interval = prm.get_integer("Step interval");
-      time_interval = prm.get_double("Time interval");
-      summary_file  = prm.get("Summary file");
-      wall_traction = prm.get_bool("Wall traction");
-      progress      = prm.get_bool("Progress");
-      deformed_mesh = prm.get_bool("Deformed mesh");
-      profile_times = Utilities::string_to_double(
+      directory           = prm.get("Directory");
+      step_interval       = prm.get_integer("Step interval");
+      time_interval       = prm.get_double("Time interval");
+      summary_file        = prm.get("Summary file");
+      wall_traction       = prm.get_bool("Wall traction");
+      progress            = prm.get_bool("Progress");
+      deformed_mesh       = prm.get_bool("Deformed mesh");
+      checkpoint_interval = prm.get_integer("Checkpoint interval");
+      resume              = prm.get_bool("Resume");
+      profile_times       = Utilities::string_to_double(
         Utilities::split_string_list(prm.get("Profile times"), ','));
       profile_height = prm.get_double("Profile height");
       wall_id =
@@ -1461,6 +1482,15 @@ namespace impinge
           Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
         input_error("Linear solver/Direct solver",
                     "= umfpack runs on one MPI rank only; use klu or mumps.");
+      // A one-way run checks its fluid run's folder, where it resumes.
+      if (output.resume &&
+          find_checkpoint(output.directory +
+                          (physics.coupling == "one-way" ? "/fluid" : ""))
+            .empty())
+        input_error("Output/Resume",
+                    "= true, but <Output/Directory> = '" + output.directory +
+                      "' holds no checkpoint (written with <Output/"
+                      "Checkpoint interval>).");
       if (refinement.initial_global_refinements > refinement.max_level)
         input_error("Mesh refinement/Initial global refinements",
                     "exceeds <Mesh refinement/Maximum level>.");
@@ -1471,6 +1501,15 @@ namespace impinge
         input_error("Boundary conditions/Roller",
                     "must contain the axis (boundary id 0) in axisymmetric "
                     "runs: the axis carries v_r = u_r = 0.");
+    }
+
+    std::string
+    find_checkpoint(const std::string &directory)
+    {
+      for (const char *name : {"/checkpoint", "/checkpoint.old"})
+        if (std::filesystem::exists(directory + name + "/state.txt"))
+          return directory + name;
+      return "";
     }
 
     void

@@ -366,46 +366,87 @@ namespace impinge
   Simulator::open_output()
   {
     const std::string &dir = prm.output.directory;
+    // Rank 0 opens the files; a resume that finds them damaged stops every
+    // rank with its message.
+    std::string failure;
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
-      {
-        std::filesystem::create_directories(dir);
-        if (prm.input_file != "<string>")
-          std::filesystem::copy_file(
-            prm.input_file,
-            dir + "/input.prm",
-            std::filesystem::copy_options::overwrite_existing);
-        time_series = std::make_unique<std::ofstream>(dir + "/time_series.csv");
-        AssertThrow(*time_series,
-                    ExcMessage("Cannot write to the output folder <" + dir +
-                               "> (<Output/Directory>)."));
-        if (!prm.output.points.empty())
-          {
-            points_file = std::make_unique<std::ofstream>(dir + "/points.csv");
-            *points_file << "time";
-            for (unsigned int k = 1; k <= prm.output.points.size(); ++k)
-              for (const char *name : {"u_x", "u_y", "v_x", "v_y", "p"})
-                *points_file << ',' << name << '_' << k;
-            *points_file << '\n';
-          }
-        if (prm.output.wall_traction)
-          {
-            wall_traction_file =
-              std::make_unique<std::ofstream>(dir + "/wall_traction.csv");
-            *wall_traction_file << "time,x,traction_x,traction_y\n";
-          }
-        *time_series
-          << "step,time,t_star,dt,newton_iterations,linear_iterations,n_dofs,"
-             "n_cells,max_von_mises,max_displacement,kinetic_energy,"
-             "elastic_energy,external_work,absorbed_energy,liquid_volume,"
-             "max_wall_pressure,wall_force,wetted_radius,max_radial_velocity,"
-             "fluid_kinetic_energy,max_pressure,min_phi,max_phi,centroid_y,"
-             "phase_velocity_y,circularity,max_interface_pressure,"
-             "max_sigma_zz,max_interface_displacement,min_mesh_jacobian,"
-             "interface_force_x,interface_force_y,fluid_traction_x,"
-             "fluid_traction_y,support_force_y,interface_work,fluid_force_x,"
-             "fluid_force_y,phase_field_clipped\n";
-      }
-    MPI_Barrier(mpi_communicator);
+      try
+        {
+          std::filesystem::create_directories(dir);
+          if (prm.input_file != "<string>")
+            std::filesystem::copy_file(
+              prm.input_file,
+              dir + "/input.prm",
+              std::filesystem::copy_options::overwrite_existing);
+          // A resumed run cuts each file back to its length at the checkpoint
+          // (rows of a killed run's later steps go) and appends; a file the
+          // checkpoint did not have (length 0) starts afresh.
+          const bool resume = prm.output.resume;
+          const auto open   = [&](const std::string &name,
+                                const std::size_t  bytes) {
+            const std::string file = dir + "/" + name;
+            if (resume && bytes > 0)
+              {
+                if (!std::filesystem::exists(file) ||
+                    std::filesystem::file_size(file) < bytes)
+                  throw ExcInvalidInput("In parameter file '" + prm.input_file +
+                                        "': <Output/Resume> = true, but <" +
+                                        file +
+                                        "> is missing or shorter than at the "
+                                          "checkpoint.");
+                std::filesystem::resize_file(file, bytes);
+              }
+            auto stream = std::make_unique<std::ofstream>(
+              file, resume && bytes > 0 ? std::ios::app : std::ios::out);
+            AssertThrow(*stream,
+                        ExcMessage("Cannot write to the output folder <" + dir +
+                                   "> (<Output/Directory>)."));
+            return std::make_pair(std::move(stream), !(resume && bytes > 0));
+          };
+          auto [series, series_header] =
+            open("time_series.csv", resumed_csv_bytes[0]);
+          time_series = std::move(series);
+          if (!prm.output.points.empty())
+            {
+              auto [file, header] = open("points.csv", resumed_csv_bytes[1]);
+              points_file         = std::move(file);
+              if (header)
+                {
+                  *points_file << "time";
+                  for (unsigned int k = 1; k <= prm.output.points.size(); ++k)
+                    for (const char *name : {"u_x", "u_y", "v_x", "v_y", "p"})
+                      *points_file << ',' << name << '_' << k;
+                  *points_file << '\n';
+                }
+            }
+          if (prm.output.wall_traction)
+            {
+              auto [file, header] =
+                open("wall_traction.csv", resumed_csv_bytes[2]);
+              wall_traction_file = std::move(file);
+              if (header)
+                *wall_traction_file << "time,x,traction_x,traction_y\n";
+            }
+          if (series_header)
+            *time_series
+              << "step,time,t_star,dt,newton_iterations,linear_iterations,n_dofs,"
+                 "n_cells,max_von_mises,max_displacement,kinetic_energy,"
+                 "elastic_energy,external_work,absorbed_energy,liquid_volume,"
+                 "max_wall_pressure,wall_force,wetted_radius,max_radial_velocity,"
+                 "fluid_kinetic_energy,max_pressure,min_phi,max_phi,centroid_y,"
+                 "phase_velocity_y,circularity,max_interface_pressure,"
+                 "max_sigma_zz,max_interface_displacement,min_mesh_jacobian,"
+                 "interface_force_x,interface_force_y,fluid_traction_x,"
+                 "fluid_traction_y,support_force_y,interface_work,fluid_force_x,"
+                 "fluid_force_y,phase_field_clipped\n";
+        }
+      catch (ExcInvalidInput &e)
+        {
+          failure = e.what();
+        }
+    failure = Utilities::MPI::broadcast(mpi_communicator, failure, 0);
+    if (!failure.empty())
+      throw ExcInvalidInput(failure);
 
     pcout << "impinge: "
           << (prm.geometry.coordinate_system == CoordinateSystem::axisymmetric ?

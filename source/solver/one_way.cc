@@ -76,6 +76,9 @@ namespace impinge
       std::cout, dealii::Utilities::MPI::this_mpi_process(communicator) == 0);
     OneWayResult result;
 
+    // <Output/Resume>: the fluid run continues from its checkpoint; the
+    // solid run from its own if it wrote one, else afresh (it starts after
+    // the fluid run has ended).
     const Parameters::All fluid = one_way_fluid_parameters(prm);
     pcout << "one-way coupling, 1/2: the fluid on a rigid substrate, into <"
           << fluid.output.directory << ">" << std::endl;
@@ -87,9 +90,12 @@ namespace impinge
     // Rank 0 wrote the traction history; every rank reads it.
     MPI_Barrier(communicator);
 
-    const Parameters::All solid =
+    Parameters::All solid =
       one_way_solid_parameters(prm,
                                fluid.output.directory + "/wall_traction.csv");
+    solid.output.resume =
+      prm.output.resume &&
+      !Parameters::find_checkpoint(solid.output.directory).empty();
     pcout << "\none-way coupling, 2/2: the solid under the recorded wall "
              "traction, into <"
           << solid.output.directory << ">" << std::endl;

@@ -85,9 +85,6 @@ namespace impinge
                             fp.mobility_factor *
                    std::max(prm.physics.reference_velocity,
                             prm.initial_conditions.drop_velocity.norm());
-    triangulation.refine_global(prm.refinement.initial_global_refinements);
-    refine_regions();
-
     if (prm.boundary_conditions.traction_file.empty())
       traction = std::make_unique<ParsedVectorFunction>(
         prm.boundary_conditions.traction_function);
@@ -99,13 +96,20 @@ namespace impinge
       prm.boundary_conditions.displacement_function,
       prm.boundary_conditions.velocity_function);
 
-    if (has_fluid && prm.refinement.interface_refinement)
-      refine_initial_interface();
-    setup_dofs();
-    apply_initial_conditions();
-    if (has_fluid && prm.initial_conditions.project_velocity &&
-        !prm.fluid.prescribed_velocity)
-      project_initial_velocity();
+    if (prm.output.resume)
+      load_checkpoint();
+    else
+      {
+        triangulation.refine_global(prm.refinement.initial_global_refinements);
+        refine_regions();
+        if (has_fluid && prm.refinement.interface_refinement)
+          refine_initial_interface();
+        setup_dofs();
+        apply_initial_conditions();
+        if (has_fluid && prm.initial_conditions.project_velocity &&
+            !prm.fluid.prescribed_velocity)
+          project_initial_velocity();
+      }
     open_output();
     is_set_up = true;
   }
@@ -807,18 +811,29 @@ namespace impinge
     if (!is_set_up)
       setup();
 
-    const auto &ts = prm.time_stepping;
-    run_start      = std::chrono::steady_clock::now();
-    write_time_series_row();
-    if (prm.output.step_interval > 0 || prm.output.time_interval > 0.)
-      write_vtu();
-
-    const bool cfl_control = ts.cfl > 0. && has_fluid;
-    double     dt =
-      cfl_control ? fluid_time_step(ts.maximum_time_step) : ts.time_step;
-    if (has_fluid && !cfl_control)
-      fluid_time_step(dt);
+    const auto &ts           = prm.time_stepping;
+    run_start                = std::chrono::steady_clock::now();
+    const bool   cfl_control = ts.cfl > 0. && has_fluid;
+    double       dt;
     unsigned int successful_since_cut = 0;
+    if (prm.output.resume)
+      {
+        // The initial row and VTU are in the output already; the mobility
+        // is that of the last step.
+        dt                   = resumed_dt;
+        successful_since_cut = resumed_cuts;
+      }
+    else
+      {
+        write_time_series_row();
+        if (prm.output.step_interval > 0 || prm.output.time_interval > 0.)
+          write_vtu();
+        dt = cfl_control ? fluid_time_step(ts.maximum_time_step) : ts.time_step;
+        if (has_fluid && !cfl_control)
+          fluid_time_step(dt);
+      }
+    const unsigned int checkpoint_interval = prm.output.checkpoint_interval;
+    unsigned int       last_checkpoint     = step_number;
     while (current_time < ts.end_time * (1. - 1e-12) &&
            step_number < ts.max_steps)
       {
@@ -937,11 +952,19 @@ namespace impinge
             step_number % prm.refinement.interval == 0)
           adapt_mesh();
 
+        if (checkpoint_interval > 0 && step_number % checkpoint_interval == 0)
+          {
+            write_checkpoint(dt, successful_since_cut);
+            last_checkpoint = step_number;
+          }
+
         const double wall = std::chrono::duration<double>(
                               std::chrono::steady_clock::now() - wall_start)
                               .count();
         print_progress(wall);
       }
+    if (checkpoint_interval > 0 && last_checkpoint != step_number)
+      write_checkpoint(dt, successful_since_cut);
 
     write_summary();
     timer.print_wall_time_statistics(mpi_communicator);

@@ -400,12 +400,25 @@ namespace impinge
       /** Boundaries whose fluid force (with the interface's) is written as
        * fluid_force_x, fluid_force_y (drag and lift). */
       std::set<dealii::types::boundary_id> force_ids;
+      /** Write a checkpoint (mesh, the time levels of the solution, the
+       * scalar state) every N steps and at the end of the run [-]; 0: off. */
+      unsigned int checkpoint_interval = 0;
+      /** Continue from the checkpoint in <Directory>. */
+      bool resume = false;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
       void
       parse_parameters(dealii::ParameterHandler &prm);
     };
+
+    /**
+     * The folder of the complete checkpoint in @p directory (an
+     * <Output/Directory>): checkpoint, or checkpoint.old that a run killed
+     * while replacing it leaves; an empty string if there is none.
+     */
+    std::string
+    find_checkpoint(const std::string &directory);
 
     /** Everything, with the name of the file it came from. */
     struct All

@@ -34,6 +34,26 @@ class Epetra_MultiVector;
 namespace impinge
 {
   class BlockPreconditioner;
+  class StateArchive;
+
+  /** What a checkpoint records besides the Simulator's own members: the
+   * layout it was written for and the time loop's locals. */
+  struct CheckpointState
+  {
+    std::string  format = "impinge-checkpoint-1";
+    std::string  fe_name;
+    unsigned int n_coarse_cells = 0;
+    std::size_t  n_dofs         = 0;
+    unsigned int n_ranks        = 0;
+    /** Whether x_{n-1} (BDF2 history) is stored beside x_n. */
+    bool   has_older = false;
+    double next_dt   = 0.; ///< the step size of the next step [s]
+    /** <Time stepping/Time step> of the run that wrote it [s]. */
+    double       time_step_parameter  = 0.;
+    unsigned int successful_since_cut = 0;
+    /** Lengths of time_series.csv, points.csv, wall_traction.csv [bytes]. */
+    std::array<std::size_t, 3> csv_bytes{{0, 0, 0}};
+  };
 
   /**
    * The time loop, the Newton solver and the data of one run: one
@@ -274,7 +294,27 @@ namespace impinge
     void
     refine_initial_interface();
 
+    // --- checkpoint and restart (solver/checkpoint.cc)
+    /**
+     * Write <Output/Directory>/checkpoint: the p4est mesh with x_n (and
+     * x_{n-1} for BDF2) attached, which any number of ranks can read back,
+     * and the scalar state (time, step sizes, statistics, output counters,
+     * CSV lengths) as text. Written into checkpoint.new and renamed, so a
+     * run killed while writing keeps the previous checkpoint.
+     */
+    void
+    write_checkpoint(double next_dt, unsigned int successful_since_cut);
+    /** Instead of the initial mesh and state: the mesh, solution and state
+     * of the checkpoint (<Output/Resume>). Needs the coarse mesh. */
+    void
+    load_checkpoint();
+    /** Both directions of the scalar state, field by field. */
+    void
+    state_visit(StateArchive &archive, CheckpointState &c);
+
     // --- output (postprocess/output.cc)
+    /** Create the output folder and the CSV files; on resume, cut the CSV
+     * files back to their length at the checkpoint and append. */
     void
     open_output();
     void
@@ -386,6 +426,11 @@ namespace impinge
     double       next_output_time = 0.;
     bool         is_set_up        = false;
     bool         single_update    = false; ///< accept the first Newton update
+    /** The time loop's step size, cut counter and CSV lengths from the
+     * checkpoint (<Output/Resume>). */
+    double                     resumed_dt   = 0.;
+    unsigned int               resumed_cuts = 0;
+    std::array<std::size_t, 3> resumed_csv_bytes{{0, 0, 0}};
     /** Why the last do_time_step() failed, for the messages of run(). */
     std::string step_failure;
 

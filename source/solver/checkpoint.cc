@@ -1,0 +1,420 @@
+#include <deal.II/base/mpi.h>
+
+#include <deal.II/distributed/solution_transfer.h>
+
+#include <impinge/core/parameters.h>
+#include <impinge/solver/simulator.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace impinge
+{
+  using namespace dealii;
+
+  namespace fs = std::filesystem;
+
+  /**
+   * The scalar state of a run as "name value" lines. One visitor
+   * (visit_state) lists every field for both directions, so a field that
+   * is written is also read; reading checks each name, so a checkpoint
+   * of another layout stops with a message instead of shifting values.
+   * Doubles are written with 17 digits and read with strtod, which
+   * round-trips them exactly (inf and nan included).
+   */
+  class StateArchive
+  {
+  public:
+    /** Write into @p out. */
+    explicit StateArchive(std::ostream &out)
+      : out(&out)
+    {
+      out << std::setprecision(17);
+    }
+
+    /** Read from @p in; @p file names it in messages. */
+    StateArchive(std::istream &in, const std::string &file)
+      : in(&in)
+      , file(file)
+    {}
+
+    bool
+    reading() const
+    {
+      return in != nullptr;
+    }
+
+    void
+    operator()(const std::string &name, double &x)
+    {
+      if (out)
+        *out << name << ' ' << x << '\n';
+      else
+        {
+          const std::string text = next(name);
+          char             *end  = nullptr;
+          x                      = std::strtod(text.c_str(), &end);
+          if (end == text.c_str())
+            fail(name, "holds '" + text + "', not a number");
+        }
+    }
+
+    void
+    operator()(const std::string &name, unsigned int &x)
+    {
+      double d = x;
+      (*this)(name, d);
+      x = static_cast<unsigned int>(d);
+    }
+
+    void
+    operator()(const std::string &name, std::size_t &x)
+    {
+      double d = static_cast<double>(x);
+      (*this)(name, d);
+      x = static_cast<std::size_t>(d);
+    }
+
+    void
+    operator()(const std::string &name, bool &x)
+    {
+      double d = x ? 1. : 0.;
+      (*this)(name, d);
+      x = d != 0.;
+    }
+
+    /** A string without white space (a file name, an element name). */
+    void
+    operator()(const std::string &name, std::string &x)
+    {
+      if (out)
+        *out << name << ' ' << x << '\n';
+      else
+        x = next(name);
+    }
+
+    template <int rank, int d>
+    void
+    operator()(const std::string &name, Tensor<rank, d> &t)
+    {
+      for (unsigned int i = 0; i < t.n_independent_components; ++i)
+        {
+          const auto index = t.unrolled_to_component_indices(i);
+          (*this)(name + '_' + std::to_string(i), t[index]);
+        }
+    }
+
+    void
+    operator()(const std::string &name, std::vector<double> &v)
+    {
+      std::size_t n = v.size();
+      (*this)(name + "_size", n);
+      v.resize(n);
+      for (std::size_t i = 0; i < n; ++i)
+        (*this)(name + '_' + std::to_string(i), v[i]);
+    }
+
+  private:
+    /** The value of the next line, which must be named @p name. */
+    std::string
+    next(const std::string &name)
+    {
+      std::string line;
+      if (!std::getline(*in, line))
+        fail(name, "is missing (the file ends early)");
+      const auto space = line.find(' ');
+      if (line.substr(0, space) != name)
+        fail(name, "was expected, the line reads '" + line + "'");
+      return space == std::string::npos ? "" : line.substr(space + 1);
+    }
+
+    [[noreturn]] void
+    fail(const std::string &name, const std::string &what) const
+    {
+      throw ExcInvalidInput("The checkpoint file '" + file + "': the entry " +
+                            name + ' ' + what +
+                            ". It was not written by this version of "
+                            "impinge, or it is damaged.");
+    }
+
+    std::ostream *out = nullptr;
+    std::istream *in  = nullptr;
+    std::string   file;
+  };
+
+  namespace
+  {
+
+    void
+    visit(StateArchive &a, const std::string &prefix, InterfaceLoads &l)
+    {
+      a(prefix + "on_solid", l.on_solid);
+      a(prefix + "from_fluid", l.from_fluid);
+      a(prefix + "support", l.support);
+      a(prefix + "on_boundaries", l.on_boundaries);
+      a(prefix + "work_increment", l.work_increment);
+    }
+
+    void
+    visit(StateArchive &a, const std::string &prefix, StepQuantities &q)
+    {
+      const std::string p = prefix;
+      a(p + "kinetic_energy", q.kinetic_energy);
+      a(p + "elastic_energy", q.elastic_energy);
+      a(p + "max_von_mises", q.max_von_mises);
+      a(p + "max_displacement", q.max_displacement);
+      a(p + "max_sigma_zz", q.max_sigma_zz);
+      a(p + "solid_volume", q.solid_volume);
+      a(p + "mean_cauchy_stress", q.mean_cauchy_stress);
+      a(p + "liquid_volume", q.liquid_volume);
+      a(p + "fluid_kinetic_energy", q.fluid_kinetic_energy);
+      a(p + "max_wall_pressure", q.max_wall_pressure);
+      a(p + "wall_force", q.wall_force);
+      a(p + "wetted_radius", q.wetted_radius);
+      a(p + "max_radial_velocity", q.max_radial_velocity);
+      a(p + "max_fluid_speed", q.max_fluid_speed);
+      a(p + "max_pressure", q.max_pressure);
+      a(p + "min_pressure", q.min_pressure);
+      a(p + "min_phi", q.min_phi);
+      a(p + "max_phi", q.max_phi);
+      a(p + "centroid_y", q.centroid_y);
+      a(p + "phase_velocity_y", q.phase_velocity_y);
+      a(p + "interface_measure", q.interface_measure);
+      a(p + "contour_length", q.contour_length);
+      a(p + "contour_volume", q.contour_volume);
+      a(p + "circularity", q.circularity);
+      a(p + "max_interface_displacement", q.max_interface_displacement);
+      a(p + "min_mesh_jacobian", q.min_mesh_jacobian);
+      visit(a, p + "loads.", q.loads);
+    }
+
+    void
+    visit(StateArchive &a, RunStatistics &s)
+    {
+      visit(a, "last.", s.last);
+      a("initial_energy", s.initial_energy);
+      a("max_energy", s.max_energy);
+      a("max_energy_error", s.max_energy_error);
+      a("external_work", s.external_work);
+      a("absorbed_energy", s.absorbed_energy);
+      a("interface_work", s.interface_work);
+      a("adaptation_energy", s.adaptation_energy);
+      a("peak_absorbed_power", s.peak_absorbed_power);
+      a("time_of_peak_absorbed_power", s.time_of_peak_absorbed_power);
+      a("max_von_mises", s.max_von_mises);
+      a("max_displacement", s.max_displacement);
+      a("max_sigma_zz", s.max_sigma_zz);
+      a("max_interface_displacement", s.max_interface_displacement);
+      a("min_mesh_jacobian", s.min_mesh_jacobian);
+      a("steps", s.steps);
+      a("newton_iterations", s.newton_iterations);
+      a("linear_iterations", s.linear_iterations);
+      a("max_newton_per_step", s.max_newton_per_step);
+      a("coupling_iterations", s.coupling_iterations);
+      a("max_coupling_per_step", s.max_coupling_per_step);
+      a("direct_fallbacks", s.direct_fallbacks);
+      a("first_step_residuals", s.first_step_residuals);
+      a("initial_liquid_volume", s.initial_liquid_volume);
+      a("max_volume_drift", s.max_volume_drift);
+      a("limiter_correction", s.limiter_correction);
+      a("max_limiter_correction", s.max_limiter_correction);
+      a("min_phi", s.min_phi);
+      a("max_phi", s.max_phi);
+      a("max_wall_pressure", s.max_wall_pressure);
+      a("time_of_max_wall_pressure", s.time_of_max_wall_pressure);
+      a("first_step_max_pressure", s.first_step_max_pressure);
+      a("max_rise_velocity", s.max_rise_velocity);
+      a("time_of_max_rise_velocity", s.time_of_max_rise_velocity);
+      a("min_circularity", s.min_circularity);
+      a("time_of_min_circularity", s.time_of_min_circularity);
+    }
+
+    /** The checkpoint's folder names in <Output/Directory>. */
+    std::string
+    checkpoint_path(const std::string &directory, const char *name = "")
+    {
+      return directory + "/checkpoint" + name;
+    }
+  } // namespace
+
+  void
+  Simulator::state_visit(StateArchive &a, CheckpointState &c)
+  {
+    // The layout the mesh and the vectors were written for.
+    a("format", c.format);
+    a("finite_element", c.fe_name);
+    a("n_coarse_cells", c.n_coarse_cells);
+    a("n_dofs", c.n_dofs);
+    a("n_ranks", c.n_ranks);
+    a("has_older", c.has_older);
+    // The time loop.
+    a("current_time", current_time);
+    a("current_dt", current_dt);
+    a("previous_dt", previous_dt);
+    a("step_number", step_number);
+    a("next_dt", c.next_dt);
+    a("time_step_parameter", c.time_step_parameter);
+    a("successful_since_cut", c.successful_since_cut);
+    a("mobility", mobility);
+    a("reference_residual", reference_residual);
+    // Output.
+    a("output_count", output_count);
+    a("next_output_time", next_output_time);
+    a("next_profile", next_profile);
+    a("time_series_bytes", c.csv_bytes[0]);
+    a("points_bytes", c.csv_bytes[1]);
+    a("wall_traction_bytes", c.csv_bytes[2]);
+    std::size_t n_records = pvd_records.size();
+    a("pvd_records", n_records);
+    pvd_records.resize(n_records);
+    for (std::size_t i = 0; i < n_records; ++i)
+      {
+        a("pvd_time_" + std::to_string(i), pvd_records[i].first);
+        a("pvd_file_" + std::to_string(i), pvd_records[i].second);
+      }
+    visit(a, stats);
+  }
+
+  void
+  Simulator::write_checkpoint(const double       next_dt,
+                              const unsigned int successful_since_cut)
+  {
+    TimerOutput::Scope t(timer, "checkpoint");
+    const bool root = Utilities::MPI::this_mpi_process(mpi_communicator) == 0;
+    const std::string &dir   = prm.output.directory;
+    const std::string  fresh = checkpoint_path(dir, ".new");
+
+    CheckpointState c;
+    c.fe_name        = fe.get_name();
+    c.n_coarse_cells = triangulation.n_cells(0);
+    c.n_dofs         = dofs.n_dofs();
+    c.n_ranks        = Utilities::MPI::n_mpi_processes(mpi_communicator);
+    c.has_older =
+      prm.time_stepping.scheme == TimeScheme::bdf2 && previous_dt > 0.;
+    c.next_dt              = next_dt;
+    c.time_step_parameter  = prm.time_stepping.time_step;
+    c.successful_since_cut = successful_since_cut;
+    if (root)
+      {
+        // The CSV files up to this step: on resume they are cut back to
+        // these lengths, so that rows of steps after the checkpoint (of a
+        // run killed later) are not repeated.
+        std::ofstream *files[3] = {time_series.get(),
+                                   points_file.get(),
+                                   wall_traction_file.get()};
+        for (unsigned int i = 0; i < 3; ++i)
+          if (files[i])
+            {
+              files[i]->flush();
+              c.csv_bytes[i] = static_cast<std::size_t>(files[i]->tellp());
+            }
+        fs::remove_all(fresh);
+        fs::create_directories(fresh);
+      }
+    MPI_Barrier(mpi_communicator);
+
+    parallel::distributed::SolutionTransfer<dim, BlockVector> transfer(dofs);
+    std::vector<const BlockVector *>                          levels{&current};
+    if (c.has_older)
+      levels.push_back(&older);
+    transfer.prepare_for_serialization(levels);
+    triangulation.save(fresh + "/mesh");
+
+    if (root)
+      {
+        {
+          std::ofstream out(fresh + "/state.txt");
+          StateArchive  a(out);
+          state_visit(a, c);
+          AssertThrow(out,
+                      ExcMessage("Cannot write the checkpoint into <" + fresh +
+                                 ">."));
+        }
+        // Replace the previous checkpoint only now that this one is
+        // complete; Parameters::find_checkpoint() falls back to checkpoint.old
+        // if the run is killed between the renames.
+        const std::string current_path = checkpoint_path(dir);
+        const std::string previous     = checkpoint_path(dir, ".old");
+        fs::remove_all(previous);
+        if (fs::exists(current_path))
+          fs::rename(current_path, previous);
+        fs::rename(fresh, current_path);
+        fs::remove_all(previous);
+      }
+    MPI_Barrier(mpi_communicator);
+  }
+
+  void
+  Simulator::load_checkpoint()
+  {
+    const std::string &dir  = prm.output.directory;
+    const std::string  path = Parameters::find_checkpoint(dir);
+    const std::string  in_file =
+      "In parameter file '" + prm.input_file + "': <Output/Resume> = true: ";
+    // Checked when the input was read; the folder may have gone since.
+    if (path.empty())
+      throw ExcInvalidInput(in_file + "<Output/Directory> = '" + dir +
+                            "' holds no checkpoint.");
+
+    CheckpointState c;
+    {
+      std::ifstream in(path + "/state.txt");
+      StateArchive  a(in, path + "/state.txt");
+      state_visit(a, c);
+    }
+    const auto mismatch = [&](const std::string &what,
+                              const std::string &theirs,
+                              const std::string &ours) {
+      throw ExcInvalidInput(in_file + "the checkpoint in <" + path +
+                            "> was written for " + what + " " + theirs +
+                            ", this input gives " + ours +
+                            ". A run resumes with the mesh and elements it "
+                            "was started with.");
+    };
+    if (c.format != CheckpointState().format)
+      mismatch("the checkpoint format", c.format, CheckpointState().format);
+    if (c.fe_name != fe.get_name())
+      mismatch("the element (<Finite elements>)", c.fe_name, fe.get_name());
+    if (c.n_coarse_cells != triangulation.n_cells(0))
+      mismatch("a coarse mesh (<Geometry>) of",
+               std::to_string(c.n_coarse_cells) + " cells",
+               std::to_string(triangulation.n_cells(0)));
+
+    triangulation.load(path + "/mesh");
+    setup_dofs();
+    if (dofs.n_dofs() != c.n_dofs)
+      mismatch("a mesh with",
+               std::to_string(c.n_dofs) + " DoFs",
+               std::to_string(dofs.n_dofs()));
+
+    parallel::distributed::SolutionTransfer<dim, BlockVector> transfer(dofs);
+    BlockVector older_owned(owned_partitioning, mpi_communicator);
+    std::vector<BlockVector *> levels{&owned_work};
+    if (c.has_older)
+      levels.push_back(&older_owned);
+    transfer.deserialize(levels);
+    current = owned_work;
+    old     = owned_work;
+    if (prm.time_stepping.scheme == TimeScheme::bdf2 && c.has_older)
+      older = older_owned;
+    else
+      previous_dt = 0.; // BDF2 starts afresh, as after the first step
+
+    // The step size to continue with: the controller's, or after a cut the
+    // reduced one; a changed <Time stepping/Time step> takes effect.
+    const auto &ts = prm.time_stepping;
+    resumed_dt     = c.next_dt;
+    if (ts.cfl == 0. && (c.next_dt >= c.time_step_parameter * (1. - 1e-12) ||
+                         c.time_step_parameter != ts.time_step))
+      resumed_dt = ts.time_step;
+    resumed_cuts      = c.successful_since_cut;
+    resumed_csv_bytes = c.csv_bytes;
+
+    pcout << "impinge: resumed from <" << path << ">: step " << step_number
+          << ", t = " << current_time << " s, written by " << c.n_ranks
+          << " MPI rank(s)" << std::endl;
+  }
+} // namespace impinge
