@@ -791,7 +791,9 @@ namespace impinge
     const double elapsed = std::chrono::duration<double>(
                              std::chrono::steady_clock::now() - run_start)
                              .count();
-    const double left = elapsed / std::max(current_time, 1e-300) *
+    // Simulated time since this run started (a resumed run starts late).
+    const double simulated = current_time - run_start_time;
+    const double left      = elapsed / std::max(simulated, 1e-300) *
                         std::max(0., prm.time_stepping.end_time - current_time);
     pcout << "step " << std::setw(5) << step_number << "  t* " << std::setw(10)
           << std::setprecision(4) << prm.t_star(current_time) << "  dt "

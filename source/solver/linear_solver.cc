@@ -17,7 +17,10 @@
 
 #include <algorithm>
 
+#include <Amesos.h>
+#include <Amesos_BaseSolver.h>
 #include <Epetra_CrsMatrix.h>
+#include <Epetra_LinearProblem.h>
 #include <Epetra_Map.h>
 #include <Teuchos_ParameterList.hpp>
 
@@ -404,6 +407,8 @@ namespace impinge
                              row_columns.end());
             }
         sp.compress();
+        // The solver refers to the matrix that reinit() replaces.
+        direct_factorization.reset();
         monolithic_matrix.reinit(sp);
       }
     monolithic_matrix = 0.;
@@ -478,11 +483,33 @@ namespace impinge
       }
     else
       {
-        SolverControl                                  control(1, 0);
-        TrilinosWrappers::SolverDirect::AdditionalData data(
-          false, ls.direct_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu");
-        TrilinosWrappers::SolverDirect solver(control, data);
-        solver.solve(monolithic_matrix, x, b);
+        const std::string name =
+          ls.direct_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu";
+        const auto check = [&](const int ierr, const char *phase) {
+          AssertThrow(ierr == 0,
+                      ExcMessage(std::string("The direct solver ") + name +
+                                 " failed in its " + phase + " (error " +
+                                 std::to_string(ierr) + ")."));
+        };
+        if (!direct_factorization)
+          {
+            direct_problem = std::make_unique<Epetra_LinearProblem>();
+            direct_problem->SetOperator(const_cast<Epetra_CrsMatrix *>(
+              &monolithic_matrix.trilinos_matrix()));
+            Amesos factory;
+            direct_factorization.reset(
+              factory.Create(name.c_str(), *direct_problem));
+            AssertThrow(direct_factorization,
+                        ExcMessage("Trilinos has no " + name + "."));
+            check(direct_factorization->SymbolicFactorization(),
+                  "symbolic factorisation");
+          }
+        check(direct_factorization->NumericFactorization(),
+              "numeric factorisation");
+        direct_problem->SetLHS(&x.trilinos_vector());
+        direct_problem->SetRHS(const_cast<Epetra_MultiVector *>(
+          static_cast<const Epetra_MultiVector *>(&b.trilinos_vector())));
+        check(direct_factorization->Solve(), "solve");
       }
 
     types::global_dof_index offset = 0;

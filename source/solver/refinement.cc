@@ -15,6 +15,9 @@
 
 #include <algorithm>
 
+#include <Amesos_BaseSolver.h>
+#include <Epetra_LinearProblem.h>
+
 namespace impinge
 {
   using namespace dealii;
@@ -249,6 +252,8 @@ namespace impinge
     preconditioner.reset();
     preconditioner_is_current = false;
     rigid_body_modes.reset();
+    // The solver refers to the matrix: it goes first.
+    direct_factorization.reset();
     monolithic_matrix.clear();
   }
 } // namespace impinge

@@ -21,6 +21,9 @@
 #include <limits>
 #include <sstream>
 
+#include <Amesos_BaseSolver.h>
+#include <Epetra_LinearProblem.h>
+
 namespace impinge
 {
   using namespace dealii;
@@ -813,6 +816,7 @@ namespace impinge
 
     const auto &ts           = prm.time_stepping;
     run_start                = std::chrono::steady_clock::now();
+    run_start_time           = current_time;
     const bool   cfl_control = ts.cfl > 0. && has_fluid;
     double       dt;
     unsigned int successful_since_cut = 0;

@@ -29,6 +29,8 @@
 #include <string>
 #include <vector>
 
+class Amesos_BaseSolver;
+class Epetra_LinearProblem;
 class Epetra_MultiVector;
 
 namespace impinge
@@ -374,6 +376,12 @@ namespace impinge
     std::unique_ptr<Epetra_MultiVector>    rigid_body_modes;
     std::vector<std::vector<bool>>         constant_modes;
     dealii::TrilinosWrappers::SparseMatrix monolithic_matrix;
+    /** The Amesos solver of monolithic_matrix and its problem: the
+     * symbolic factorisation (ordering, analysis) is kept while the
+     * matrix's pattern is, over Newton iterations and steps; only the
+     * numeric factorisation is redone. Reset with the pattern. */
+    std::unique_ptr<Epetra_LinearProblem> direct_problem;
+    std::unique_ptr<Amesos_BaseSolver>    direct_factorization;
     /** Schur complement pieces: 1/(mu + gamma_gd) pressure mass, 1/rho
      * pressure Laplacian (pressure-block numbering). */
     dealii::TrilinosWrappers::SparseMatrix pressure_mass, pressure_laplace;
@@ -444,7 +452,8 @@ namespace impinge
     unsigned int newton_iterations  = 0;
     double       reference_residual = 0.; ///< largest initial |R| so far
     std::chrono::steady_clock::time_point run_start;
-    unsigned int                          linear_iterations = 0;
+    double       run_start_time = 0.; ///< current_time when run() started [s]
+    unsigned int linear_iterations = 0;
     /** Fluid-solid iterations of the step (partitioned coupling). */
     unsigned int coupling_iterations = 0;
   };
