@@ -373,10 +373,14 @@ namespace impinge
       try
         {
           std::filesystem::create_directories(dir);
+          // A resumed run keeps the first run's copy and adds its own.
           if (prm.input_file != "<string>")
             std::filesystem::copy_file(
               prm.input_file,
-              dir + "/input.prm",
+              dir + (prm.output.resume ?
+                       "/input_resumed_at_step_" + std::to_string(step_number) +
+                         ".prm" :
+                       "/input.prm"),
               std::filesystem::copy_options::overwrite_existing);
           // A resumed run cuts each file back to its length at the checkpoint
           // (rows of a killed run's later steps go) and appends; a file the
