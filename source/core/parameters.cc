@@ -1506,7 +1506,10 @@ namespace impinge
     std::string
     find_checkpoint(const std::string &directory)
     {
-      for (const char *name : {"/checkpoint", "/checkpoint.old"})
+      // state.txt is written last, by a rename: its folder is complete.
+      // checkpoint.new is newer than checkpoint.old when both are there.
+      for (const char *name :
+           {"/checkpoint", "/checkpoint.new", "/checkpoint.old"})
         if (std::filesystem::exists(directory + name + "/state.txt"))
           return directory + name;
       return "";

@@ -297,24 +297,40 @@ namespace impinge
     c.next_dt              = next_dt;
     c.time_step_parameter  = prm.time_stepping.time_step;
     c.successful_since_cut = successful_since_cut;
-    if (root)
-      {
-        // The CSV files up to this step: on resume they are cut back to
-        // these lengths, so that rows of steps after the checkpoint (of a
-        // run killed later) are not repeated.
-        std::ofstream *files[3] = {time_series.get(),
-                                   points_file.get(),
-                                   wall_traction_file.get()};
-        for (unsigned int i = 0; i < 3; ++i)
-          if (files[i])
-            {
-              files[i]->flush();
-              c.csv_bytes[i] = static_cast<std::size_t>(files[i]->tellp());
-            }
-        fs::remove_all(fresh);
-        fs::create_directories(fresh);
-      }
-    MPI_Barrier(mpi_communicator);
+    // Rank 0's file operations; a failure (a full disk) stops every rank
+    // with its message rather than leaving the others at a barrier.
+    const auto on_root = [&](const auto &work) {
+      std::string failure;
+      if (root)
+        try
+          {
+            work();
+          }
+        catch (std::exception &e)
+          {
+            failure = std::string("Writing the checkpoint into <") + fresh +
+                      "> failed: " + e.what();
+          }
+      failure = Utilities::MPI::broadcast(mpi_communicator, failure, 0);
+      AssertThrow(failure.empty(), ExcMessage(failure));
+    };
+
+    on_root([&]() {
+      // The CSV files up to this step: on resume they are cut back to
+      // these lengths, so that rows of steps after the checkpoint (of a
+      // run killed later) are not repeated.
+      std::ofstream *files[3] = {time_series.get(),
+                                 points_file.get(),
+                                 wall_traction_file.get()};
+      for (unsigned int i = 0; i < 3; ++i)
+        if (files[i])
+          {
+            files[i]->flush();
+            c.csv_bytes[i] = static_cast<std::size_t>(files[i]->tellp());
+          }
+      fs::remove_all(fresh);
+      fs::create_directories(fresh);
+    });
 
     parallel::distributed::SolutionTransfer<dim, BlockVector> transfer(dofs);
     std::vector<const BlockVector *>                          levels{&current};
@@ -323,41 +339,53 @@ namespace impinge
     transfer.prepare_for_serialization(levels);
     triangulation.save(fresh + "/mesh");
 
-    if (root)
+    on_root([&]() {
+      // state.txt appears by a rename, after the mesh: a folder with it is
+      // complete (Parameters::find_checkpoint()).
       {
-        {
-          std::ofstream out(fresh + "/state.txt");
-          StateArchive  a(out);
-          state_visit(a, c);
-          AssertThrow(out,
-                      ExcMessage("Cannot write the checkpoint into <" + fresh +
-                                 ">."));
-        }
-        // Replace the previous checkpoint only now that this one is
-        // complete; Parameters::find_checkpoint() falls back to checkpoint.old
-        // if the run is killed between the renames.
-        const std::string current_path = checkpoint_path(dir);
-        const std::string previous     = checkpoint_path(dir, ".old");
-        fs::remove_all(previous);
-        if (fs::exists(current_path))
-          fs::rename(current_path, previous);
-        fs::rename(fresh, current_path);
-        fs::remove_all(previous);
+        std::ofstream out(fresh + "/state.txt.tmp");
+        StateArchive  a(out);
+        state_visit(a, c);
+        out.flush();
+        if (!out)
+          throw std::runtime_error("cannot write state.txt");
       }
-    MPI_Barrier(mpi_communicator);
+      fs::rename(fresh + "/state.txt.tmp", fresh + "/state.txt");
+      // Replace the previous checkpoint only now that this one is
+      // complete. A run killed between the steps leaves a complete
+      // checkpoint, checkpoint.new or checkpoint.old.
+      const std::string current_path = checkpoint_path(dir);
+      const std::string previous     = checkpoint_path(dir, ".old");
+      fs::remove_all(previous);
+      if (fs::exists(current_path))
+        fs::rename(current_path, previous);
+      fs::rename(fresh, current_path);
+      fs::remove_all(previous);
+    });
   }
 
   void
   Simulator::load_checkpoint()
   {
-    const std::string &dir  = prm.output.directory;
-    const std::string  path = Parameters::find_checkpoint(dir);
-    const std::string  in_file =
+    const std::string &dir = prm.output.directory;
+    // Rank 0 looks and renames (below); the others take its answer.
+    const std::string found =
+      Utilities::MPI::broadcast(mpi_communicator,
+                                Parameters::find_checkpoint(dir),
+                                0);
+    const std::string in_file =
       "In parameter file '" + prm.input_file + "': <Output/Resume> = true: ";
     // Checked when the input was read; the folder may have gone since.
-    if (path.empty())
+    if (found.empty())
       throw ExcInvalidInput(in_file + "<Output/Directory> = '" + dir +
                             "' holds no checkpoint.");
+    // The checkpoint.new or .old a killed run left becomes the checkpoint,
+    // so that the next write_checkpoint() replaces it like any other.
+    const std::string path = checkpoint_path(dir);
+    if (found != path &&
+        Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      fs::rename(found, path);
+    MPI_Barrier(mpi_communicator);
 
     CheckpointState c;
     {

@@ -414,8 +414,9 @@ namespace impinge
 
     /**
      * The folder of the complete checkpoint in @p directory (an
-     * <Output/Directory>): checkpoint, or checkpoint.old that a run killed
-     * while replacing it leaves; an empty string if there is none.
+     * <Output/Directory>): checkpoint, or checkpoint.new or checkpoint.old
+     * that a run killed while replacing it leaves; an empty string if there
+     * is none.
      */
     std::string
     find_checkpoint(const std::string &directory);
