@@ -995,6 +995,22 @@ namespace impinge
                         "divergence-free fields that meet the boundary "
                         "conditions (a density-weighted projection), so that "
                         "the first step starts without a pressure impulse.");
+      prm.declare_entry("State from run",
+                        "",
+                        Patterns::Anything(),
+                        "The <Output/Directory> of an earlier run that wrote "
+                        "a checkpoint (<Output/Checkpoint interval>), on "
+                        "another mesh or at another resolution: this run "
+                        "starts at the checkpoint's time and step, with its "
+                        "solution (both time levels of BDF2) interpolated "
+                        "onto this mesh, and the entries above are not used. "
+                        "Empty: off.");
+      prm.declare_entry("State mesh file",
+                        "",
+                        Patterns::Anything(),
+                        "The gmsh file of the coarse mesh <State from run> "
+                        "was run on (its <Geometry/Mesh file>); empty: the "
+                        "coarse mesh of this run's <Geometry>.");
       prm.leave_subsection();
     }
 
@@ -1022,7 +1038,19 @@ namespace impinge
         }
       wall_image       = prm.get_bool("Wall image");
       project_velocity = prm.get_bool("Project velocity");
+      state_from_run   = prm.get("State from run");
+      state_mesh_file  = resolve_input_path(prm.get("State mesh file"));
       prm.leave_subsection();
+
+      if (!state_from_run.empty() && find_checkpoint(state_from_run).empty())
+        input_error("Initial conditions/State from run",
+                    "= '" + state_from_run +
+                      "' holds no checkpoint (written with <Output/"
+                      "Checkpoint interval>).");
+      if (!state_mesh_file.empty() && !std::ifstream(state_mesh_file))
+        input_error("Initial conditions/State mesh file",
+                    "names the file '" + state_mesh_file +
+                      "', which cannot be read.");
 
       check_function(displacement, "Initial conditions/Displacement");
       check_function(velocity, "Initial conditions/Velocity");
@@ -1491,6 +1519,15 @@ namespace impinge
                     "= true, but <Output/Directory> = '" + output.directory +
                       "' holds no checkpoint (written with <Output/"
                       "Checkpoint interval>).");
+      if (!initial_conditions.state_from_run.empty() && output.resume)
+        input_error("Initial conditions/State from run",
+                    "is set together with <Output/Resume> = true: a resumed "
+                    "run continues from its own checkpoint.");
+      if (!initial_conditions.state_from_run.empty() &&
+          physics.coupling == "one-way")
+        input_error("Initial conditions/State from run",
+                    "is not available with <Physics/Coupling> = one-way, "
+                    "whose fluid and solid runs have a checkpoint each.");
       if (refinement.initial_global_refinements > refinement.max_level)
         input_error("Mesh refinement/Initial global refinements",
                     "exceeds <Mesh refinement/Maximum level>.");

@@ -1,8 +1,16 @@
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/mpi_remote_point_evaluation.h>
 
 #include <deal.II/distributed/solution_transfer.h>
+#include <deal.II/distributed/tria.h>
+
+#include <deal.II/dofs/dof_renumbering.h>
+#include <deal.II/dofs/dof_tools.h>
+
+#include <deal.II/numerics/vector_tools_evaluate.h>
 
 #include <impinge/core/parameters.h>
+#include <impinge/geometry/mesh.h>
 #include <impinge/solver/simulator.h>
 
 #include <cstdlib>
@@ -444,5 +452,175 @@ namespace impinge
     pcout << "impinge: resumed from <" << path << ">: step " << step_number
           << ", t = " << current_time << " s, written by " << c.n_ranks
           << " MPI rank(s)" << std::endl;
+  }
+
+  void
+  Simulator::interpolate_checkpoint()
+  {
+    const auto       &ic      = prm.initial_conditions;
+    const std::string in_file = "In parameter file '" + prm.input_file +
+                                "': <Initial conditions/State from run> = '" +
+                                ic.state_from_run + "': ";
+    const std::string path =
+      Utilities::MPI::broadcast(mpi_communicator,
+                                Parameters::find_checkpoint(ic.state_from_run),
+                                0);
+    // Checked when the input was read; the folder may have gone since.
+    if (path.empty())
+      throw ExcInvalidInput(in_file + "the folder holds no checkpoint.");
+
+    // The time loop's fields come from the checkpoint; the statistics, the
+    // output counters and the Newton reference are this run's own.
+    const RunStatistics fresh_stats        = stats;
+    const double        fresh_mobility     = mobility;
+    const double        fresh_reference    = reference_residual;
+    const unsigned int  fresh_output_count = output_count;
+    const double        fresh_output_time  = next_output_time;
+    const auto          fresh_pvd_records  = pvd_records;
+    CheckpointState     c;
+    {
+      std::ifstream in(path + "/state.txt");
+      StateArchive  a(in, path + "/state.txt");
+      state_visit(a, c);
+    }
+    stats              = fresh_stats;
+    mobility           = fresh_mobility;
+    reference_residual = fresh_reference;
+    output_count       = fresh_output_count;
+    next_output_time   = fresh_output_time;
+    pvd_records        = fresh_pvd_records;
+    // Profiles due before the checkpoint's time are not written.
+    const auto &profile_times = prm.output.profile_times;
+    next_profile              = 0;
+    while (next_profile < profile_times.size() &&
+           profile_times[next_profile] < prm.t_star(current_time) - 1e-9)
+      ++next_profile;
+
+    const auto mismatch = [&](const std::string &what,
+                              const std::string &theirs,
+                              const std::string &ours) {
+      throw ExcInvalidInput(in_file + "the checkpoint in <" + path +
+                            "> was written for " + what + " " + theirs +
+                            ", this input gives " + ours + ".");
+    };
+    if (c.format != CheckpointState().format)
+      mismatch("the checkpoint format", c.format, CheckpointState().format);
+    if (c.fe_name != fe.get_name())
+      mismatch("the element (<Finite elements>)", c.fe_name, fe.get_name());
+
+    // The other run's mesh, DoFs and time levels.
+    parallel::distributed::Triangulation<dim> source_mesh(
+      mpi_communicator, Triangulation<dim>::limit_level_difference_at_vertices);
+    Parameters::Geometry source_geometry = prm.geometry;
+    if (!ic.state_mesh_file.empty())
+      source_geometry.mesh_file = ic.state_mesh_file;
+    Geometry::create_coarse_mesh(source_geometry, source_mesh);
+    if (c.n_coarse_cells != source_mesh.n_cells(0))
+      mismatch("a coarse mesh (<Initial conditions/State mesh file>, or "
+               "else <Geometry>) of",
+               std::to_string(c.n_coarse_cells) + " cells",
+               std::to_string(source_mesh.n_cells(0)));
+    source_mesh.load(path + "/mesh");
+    DoFHandler<dim> source_dofs(source_mesh);
+    source_dofs.distribute_dofs(fe);
+    DoFRenumbering::block_wise(source_dofs);
+    if (source_dofs.n_dofs() != c.n_dofs)
+      mismatch("a mesh with",
+               std::to_string(c.n_dofs) + " DoFs",
+               std::to_string(source_dofs.n_dofs()));
+    const IndexSet source_owned = source_dofs.locally_owned_dofs();
+    IndexSet       source_relevant;
+    DoFTools::extract_locally_relevant_dofs(source_dofs, source_relevant);
+    std::vector<IndexSet>   owned_blocks, relevant_blocks;
+    types::global_dof_index offset = 0;
+    for (const auto n : DoFTools::count_dofs_per_fe_block(source_dofs))
+      {
+        owned_blocks.push_back(source_owned.get_view(offset, offset + n));
+        relevant_blocks.push_back(source_relevant.get_view(offset, offset + n));
+        offset += n;
+      }
+    std::vector<BlockVector> levels(c.has_older ? 2 : 1,
+                                    BlockVector(owned_blocks,
+                                                mpi_communicator));
+    {
+      std::vector<BlockVector *> targets;
+      for (auto &l : levels)
+        targets.push_back(&l);
+      parallel::distributed::SolutionTransfer<dim, BlockVector> transfer(
+        source_dofs);
+      transfer.deserialize(targets);
+    }
+
+    // This mesh's locally owned DoFs, each at its support point in the
+    // reference configuration: every field is continuous (one FE_Q system
+    // on the whole domain), so the value there is the nodal value.
+    std::vector<Point<dim>>              points;
+    std::vector<types::global_dof_index> point_dof;
+    std::vector<unsigned int>            point_component;
+    {
+      std::vector<bool> seen(locally_owned.n_elements(), false);
+      std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            cell->get_dof_indices(local_dofs);
+            for (unsigned int i = 0; i < local_dofs.size(); ++i)
+              if (locally_owned.is_element(local_dofs[i]))
+                {
+                  const auto k = locally_owned.index_within_set(local_dofs[i]);
+                  if (seen[k])
+                    continue;
+                  seen[k] = true;
+                  points.push_back(mapping.transform_unit_to_real_cell(
+                    cell, fe.unit_support_point(i)));
+                  point_dof.push_back(local_dofs[i]);
+                  point_component.push_back(
+                    fe.system_to_component_index(i).first);
+                }
+          }
+    }
+    // A point may lie outside the other mesh by round-off, or by the chord
+    // of a curved boundary that the finer mesh follows more closely; the
+    // tolerance is in the unit cell's coordinates.
+    Utilities::MPI::RemotePointEvaluation<dim> cache(1e-3);
+    cache.reinit(points, source_mesh, mapping);
+    if (!cache.all_points_found())
+      throw ExcInvalidInput(
+        in_file + "support points of this mesh lie outside the mesh of "
+                  "that run (by more than 1e-3 of a cell). The two runs "
+                  "must mesh the same domain.");
+
+    std::vector<BlockVector> interpolated;
+    for (const auto &level : levels)
+      {
+        BlockVector ghosted(owned_blocks, relevant_blocks, mpi_communicator);
+        ghosted           = level;
+        const auto values = VectorTools::point_values<Layout::n_components>(
+          cache, source_dofs, ghosted, VectorTools::EvaluationFlags::avg);
+        owned_work = 0.;
+        for (std::size_t k = 0; k < points.size(); ++k)
+          owned_work(point_dof[k]) = values[k][point_component[k]];
+        owned_work.compress(VectorOperation::insert);
+        constraints.distribute(owned_work);
+        interpolated.push_back(owned_work);
+      }
+    current = interpolated[0];
+    old     = interpolated[0];
+    if (prm.time_stepping.scheme == TimeScheme::bdf2 && c.has_older)
+      older = interpolated[1];
+    else
+      previous_dt = 0.; // BDF2 starts afresh, as after the first step
+
+    const StepQuantities q      = compute_step_quantities();
+    stats.initial_energy        = q.kinetic_energy + q.elastic_energy;
+    stats.initial_liquid_volume = q.liquid_volume;
+    stats.max_energy            = stats.initial_energy;
+    stats.last                  = q;
+
+    pcout << "impinge: initial state from <" << path << ">: step "
+          << step_number << ", t = " << current_time << " s, "
+          << source_dofs.n_dofs() << " DoFs interpolated onto " << dofs.n_dofs()
+          << std::endl;
+    source_dofs.clear();
   }
 } // namespace impinge

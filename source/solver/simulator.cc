@@ -103,15 +103,21 @@ namespace impinge
       load_checkpoint();
     else
       {
+        const bool from_run = !prm.initial_conditions.state_from_run.empty();
         triangulation.refine_global(prm.refinement.initial_global_refinements);
         refine_regions();
-        if (has_fluid && prm.refinement.interface_refinement)
+        if (has_fluid && prm.refinement.interface_refinement && !from_run)
           refine_initial_interface();
         setup_dofs();
-        apply_initial_conditions();
-        if (has_fluid && prm.initial_conditions.project_velocity &&
-            !prm.fluid.prescribed_velocity)
-          project_initial_velocity();
+        if (from_run)
+          interpolate_checkpoint();
+        else
+          {
+            apply_initial_conditions();
+            if (has_fluid && prm.initial_conditions.project_velocity &&
+                !prm.fluid.prescribed_velocity)
+              project_initial_velocity();
+          }
       }
     open_output();
     is_set_up = true;

@@ -369,6 +369,14 @@ namespace impinge
       /** Project the initial fluid velocity onto discretely
        * divergence-free fields before the first step. */
       bool project_velocity = true;
+      /** An <Output/Directory> of an earlier run with a checkpoint, on
+       * another mesh or at another resolution: this run starts at that
+       * checkpoint's time and step, with its solution (both time levels of
+       * BDF2) interpolated onto this mesh. Empty: off. */
+      std::string state_from_run;
+      /** The gmsh file of that run's coarse mesh; empty: this run's
+       * <Geometry>. */
+      std::string state_mesh_file;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

@@ -310,6 +310,12 @@ namespace impinge
      * of the checkpoint (<Output/Resume>). Needs the coarse mesh. */
     void
     load_checkpoint();
+    /** Instead of the initial state: the time, step and solution of the
+     * checkpoint of another run (<Initial conditions/State from run>),
+     * interpolated onto this run's mesh at its DoFs' support points. The
+     * statistics and the output start afresh. */
+    void
+    interpolate_checkpoint();
     /** Both directions of the scalar state, field by field. */
     void
     state_visit(StateArchive &archive, CheckpointState &c);

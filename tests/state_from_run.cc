@@ -1,0 +1,150 @@
+// A run may start from the checkpoint of another run on another mesh
+// (<Initial conditions/State from run>): the solution is interpolated at
+// this mesh's support points. The coupled drop on the soft substrate
+// (tests.h), BDF2, adapted every second step, runs 5 steps and writes its
+// checkpoint. A second run on the uniformly refined mesh (level 2, the
+// adapted mesh's finest level everywhere) starts from it. Every field of
+// the first run is a piecewise polynomial on the second mesh, so the
+// interpolation is exact: the point values (u, v, p at nine points in the
+// drop, the gas and the substrate), the liquid volume and the solid's
+// kinetic energy must be those of the first run to round-off, and the
+// second run must continue at the checkpoint's time and step. A folder
+// without a checkpoint must stop with a message naming the entry.
+
+#include <deal.II/base/mpi.h>
+
+#include <impinge/core/types.h>
+#include <impinge/solver/simulator.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "tests.h"
+
+using namespace dealii;
+using namespace impinge;
+using impinge_tests::check;
+
+namespace
+{
+  std::string
+  input(const std::string &directory,
+        const double       end_time,
+        const std::string &state_from_run)
+  {
+    std::ostringstream rest;
+    rest << "subsection Time stepping\n  set Scheme = BDF2\n"
+         << "  set End time = " << end_time << "\nend\n"
+         << "subsection Mesh refinement\n  set Refinement interval = 2\n"
+         << "  set Initial global refinements = "
+         << (state_from_run.empty() ? 1 : 2) << "\nend\n"
+         << "subsection Linear solver\n  set Method = direct\nend\n"
+         << "subsection Output\n  set Directory = " << directory << "\n"
+         << "  set Progress = false\n"
+         << "  set Points = 0.1, 0; 0.2, 0.3; 0.05, 0.45; 0.3, 0.1; "
+            "0.6, 0.6; 0.9, 0.9; 0.4, -0.1; 0.15, -0.35; 0.8, -0.45\n"
+         << "  set Checkpoint interval = 5\nend\n";
+    if (!state_from_run.empty())
+      rest << "subsection Initial conditions\n  set State from run = "
+           << state_from_run << "\nend\n";
+    return impinge_tests::drop_on_soft_substrate(true, "", rest.str());
+  }
+
+  struct Result
+  {
+    RunStatistics       stats;
+    std::vector<double> points;
+    double              time   = 0.;
+    unsigned int        n_dofs = 0;
+  };
+
+  /** Set up (and with @p steps run) the case. */
+  Result
+  run(const std::string &text, const bool steps)
+  {
+    Parameters::All  parameters;
+    ParameterHandler prm;
+    parameters.read_from_string(text, prm);
+    Simulator sim(parameters, MPI_COMM_WORLD);
+    if (steps)
+      sim.run();
+    else
+      sim.setup();
+    Result r;
+    r.stats  = sim.statistics();
+    r.points = sim.point_values();
+    r.time   = sim.time();
+    r.n_dofs = sim.solution().size();
+    return r;
+  }
+
+  bool
+  close(const double a, const double b, const double scale, const double tol)
+  {
+    return std::abs(a - b) <= tol * scale;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  auto                            &out = impinge_tests::output();
+  out << std::setprecision(4);
+
+  const Result coarse = run(input("coarse", 0.1, ""), true);
+  const Result fine   = run(input("fine", 0.1, "coarse"), false);
+
+  double point_scale = 0.;
+  for (const double x : coarse.points)
+    point_scale = std::max(point_scale, std::abs(x));
+  bool   same_points = coarse.points.size() == fine.points.size();
+  double max_error   = 0.;
+  for (unsigned int i = 0; same_points && i < coarse.points.size(); ++i)
+    max_error =
+      std::max(max_error, std::abs(coarse.points[i] - fine.points[i]));
+  same_points   = same_points && max_error <= 1e-10 * point_scale;
+  const auto &a = coarse.stats.last, &b = fine.stats.last;
+
+  out << "first run: " << coarse.stats.steps << " steps to t = " << coarse.time
+      << " s, liquid volume " << a.liquid_volume << " m^3, solid kinetic "
+      << "energy " << a.kinetic_energy << " J\n"
+      << "second run starts at the checkpoint's time: "
+      << check(close(fine.time, coarse.time, coarse.time, 1e-12)) << '\n'
+      << "on a finer mesh: " << check(fine.n_dofs > coarse.n_dofs) << '\n'
+      << "u, v, p at the nine points the same to 1e-10 of their scale: "
+      << check(same_points) << '\n'
+      << "liquid volume the same to 1e-10: "
+      << check(close(a.liquid_volume, b.liquid_volume, a.liquid_volume, 1e-10))
+      << '\n'
+      << "solid kinetic energy the same to 1e-10: "
+      << check(
+           close(a.kinetic_energy, b.kinetic_energy, a.kinetic_energy, 1e-10))
+      << '\n';
+
+  // Continued on the finer mesh: the steps count on from the checkpoint.
+  const Result continued = run(input("fine", 0.14, "coarse"), true);
+  out << "continued on the finer mesh to t = " << continued.time
+      << " s, at step " << coarse.stats.steps + continued.stats.steps << ": "
+      << check(continued.stats.steps == 2 &&
+               close(continued.time, 0.14, 0.14, 1e-12))
+      << '\n';
+
+  // A folder without a checkpoint: a clear error before any output.
+  std::string message;
+  try
+    {
+      run(input("no_state_here", 0.14, "no_such_run"), false);
+    }
+  catch (ExcInvalidInput &e)
+    {
+      message = e.what();
+    }
+  out << "a folder without a checkpoint stops, naming <Initial "
+         "conditions/State from run>: "
+      << check(message.find("<Initial conditions/State from run>") !=
+                 std::string::npos &&
+               !std::filesystem::exists("no_state_here"))
+      << '\n';
+}
