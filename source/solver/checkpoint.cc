@@ -590,6 +590,13 @@ namespace impinge
                   "that run (by more than 1e-3 of a cell). The two runs "
                   "must mesh the same domain.");
 
+    // The current level takes the hanging nodes and the boundary values of
+    // the checkpoint's time (setup_dofs() made them for t = 0); the older
+    // level the hanging nodes only, as after a mesh adaptation.
+    make_constraints(current_time, current_time);
+    AffineConstraints<double> hanging(locally_relevant);
+    DoFTools::make_hanging_node_constraints(dofs, hanging);
+    hanging.close();
     std::vector<BlockVector> interpolated;
     for (const auto &level : levels)
       {
@@ -601,7 +608,7 @@ namespace impinge
         for (std::size_t k = 0; k < points.size(); ++k)
           owned_work(point_dof[k]) = values[k][point_component[k]];
         owned_work.compress(VectorOperation::insert);
-        constraints.distribute(owned_work);
+        (interpolated.empty() ? constraints : hanging).distribute(owned_work);
         interpolated.push_back(owned_work);
       }
     current = interpolated[0];
