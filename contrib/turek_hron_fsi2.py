@@ -1,15 +1,17 @@
 #!/usr/bin/python3
 """Periodic state of Turek-Hron FSI2 from a run of prm/turek_hron_fsi2.prm.
 
-Usage: contrib/turek_hron_fsi2.py [output folder] [start time]
+Usage: contrib/turek_hron_fsi2.py [output folder] [start time] [figure]
 The output folder defaults to output/turek_hron_fsi2, the start of the
-analysed window to the last four beam periods of the run.
+analysed window to the last four beam periods of the run, the figure to
+doc/figures/turek_hron_fsi2.png (a name without a folder goes there).
 
 Over the window it prints, for u_y(A) (points.csv) and the drag
 (fluid_force_x of time_series.csv), mean = (max + min)/2, amplitude =
 (max - min)/2 and the frequency from the mean-crossings, the way Turek and
-Hron (2006) report them, beside their values; and writes
-doc/figures/turek_hron_fsi2.png.
+Hron (2006) report them, beside their values; then the same period by
+period (u_y(A) between its upward zero crossings, the drag over the same
+times), which shows whether the state has settled; and writes the figure.
 """
 import csv
 import os
@@ -67,6 +69,20 @@ else:
     start = up[-5] if len(up) >= 5 else t_uy[len(t_uy) // 2]
 print("window: t = %.3f to %.3f s" % (start, t_uy[-1]))
 
+print("period by period (from upward zero crossings of u_y(A)):")
+print("  t_start [s]  u_y amplitude [m]  (vs ref)   drag mean [N/m]  (vs ref)"
+      "   drag amplitude [N/m]  (vs ref)")
+up0 = crossings(t_uy, uy, 0.)
+t_drag, drag = signals["drag [N/m]"]
+for a, b in zip(up0[:-1], up0[1:]):
+    u = [y for t, y in zip(t_uy, uy) if a <= t < b]
+    d = [y for t, y in zip(t_drag, drag) if a <= t < b]
+    ua = 0.5 * (max(u) - min(u))
+    dm, da = 0.5 * (max(d) + min(d)), 0.5 * (max(d) - min(d))
+    print("  %10.3f  %17.4e  (%+5.1f %%)  %15.2f  (%+5.1f %%)  %20.2f  (%+5.1f %%)"
+          % (a, ua, 100. * (ua / 8.06e-2 - 1.), dm, 100. * (dm / 208.83 - 1.),
+             da, 100. * (da / 73.75 - 1.)))
+
 fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
 for ax, (name, (t, y)) in zip(axes, signals.items()):
     mean, amplitude, frequency = periodic_state(t, y, start)
@@ -83,6 +99,8 @@ for ax, (name, (t, y)) in zip(axes, signals.items()):
 axes[-1].set_xlabel("t [s]")
 axes[0].set_title("Turek-Hron FSI2 (dashed: reference mean +- amplitude)")
 fig.tight_layout()
-figures = os.path.join(root, "doc", "figures")
-os.makedirs(figures, exist_ok=True)
-fig.savefig(os.path.join(figures, "turek_hron_fsi2.png"), dpi=120)
+figure = sys.argv[3] if len(sys.argv) > 3 else "turek_hron_fsi2.png"
+if not os.path.dirname(figure):
+    figure = os.path.join(root, "doc", "figures", figure)
+os.makedirs(os.path.dirname(figure), exist_ok=True)
+fig.savefig(figure, dpi=120)

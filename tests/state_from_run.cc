@@ -8,8 +8,10 @@
 // interpolation is exact: the point values (u, v, p at nine points in the
 // drop, the gas and the substrate), the liquid volume and the solid's
 // kinetic energy must be those of the first run to round-off, and the
-// second run must continue at the checkpoint's time and step. A folder
-// without a checkpoint must stop with a message naming the entry.
+// second run must continue at the checkpoint's time and step. The first
+// run is made on one rank, so the 2-rank variant reads a checkpoint written
+// by another number of ranks. A folder without a checkpoint must stop with
+// a message naming the entry.
 
 #include <deal.II/base/mpi.h>
 
@@ -18,6 +20,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "tests.h"
@@ -61,12 +64,14 @@ namespace
 
   /** Set up (and with @p steps run) the case. */
   Result
-  run(const std::string &text, const bool steps)
+  run(const std::string &text,
+      const bool         steps,
+      const MPI_Comm     comm = MPI_COMM_WORLD)
   {
     Parameters::All  parameters;
     ParameterHandler prm;
     parameters.read_from_string(text, prm);
-    Simulator sim(parameters, MPI_COMM_WORLD);
+    Simulator sim(parameters, comm);
     if (steps)
       sim.run();
     else
@@ -93,8 +98,39 @@ main(int argc, char **argv)
   auto                            &out = impinge_tests::output();
   out << std::setprecision(4);
 
-  const Result coarse = run(input("coarse", 0.1, ""), true);
-  const Result fine   = run(input("fine", 0.1, "coarse"), false);
+  // The first run on rank 0 alone: with two ranks the second run reads a
+  // checkpoint written by another number of ranks.
+  const unsigned int rank = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  MPI_Comm           first_comm;
+  MPI_Comm_split(MPI_COMM_WORLD, rank == 0 ? 0 : MPI_UNDEFINED, 0, &first_comm);
+  Result coarse;
+  if (rank == 0)
+    {
+      coarse = run(input("coarse", 0.1, ""), true, first_comm);
+      MPI_Comm_free(&first_comm);
+    }
+  {
+    std::vector<double> packed = coarse.points;
+    packed.insert(packed.end(),
+                  {coarse.stats.last.liquid_volume,
+                   coarse.stats.last.kinetic_energy,
+                   double(coarse.stats.steps),
+                   coarse.time,
+                   double(coarse.n_dofs)});
+    packed        = Utilities::MPI::broadcast(MPI_COMM_WORLD, packed, 0);
+    coarse.n_dofs = static_cast<unsigned int>(packed.back());
+    packed.pop_back();
+    coarse.time = packed.back();
+    packed.pop_back();
+    coarse.stats.steps = static_cast<unsigned int>(packed.back());
+    packed.pop_back();
+    coarse.stats.last.kinetic_energy = packed.back();
+    packed.pop_back();
+    coarse.stats.last.liquid_volume = packed.back();
+    packed.pop_back();
+    coarse.points = packed;
+  }
+  const Result fine = run(input("fine", 0.1, "coarse"), false);
 
   double point_scale = 0.;
   for (const double x : coarse.points)
@@ -123,12 +159,27 @@ main(int argc, char **argv)
            close(a.kinetic_energy, b.kinetic_energy, a.kinetic_energy, 1e-10))
       << '\n';
 
-  // Continued on the finer mesh: the steps count on from the checkpoint.
-  const Result continued = run(input("fine", 0.14, "coarse"), true);
+  // Continued on the finer mesh: the steps count on from the checkpoint's
+  // (the first column of time_series.csv: its initial row and two steps).
+  const Result     continued = run(input("fine", 0.14, "coarse"), true);
+  std::vector<int> steps;
+  if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    {
+      std::ifstream in("fine/time_series.csv");
+      std::string   line;
+      std::getline(in, line);
+      while (std::getline(in, line))
+        steps.push_back(std::stoi(line.substr(0, line.find(','))));
+    }
+  steps = Utilities::MPI::broadcast(MPI_COMM_WORLD, steps, 0);
   out << "continued on the finer mesh to t = " << continued.time
-      << " s, at step " << coarse.stats.steps + continued.stats.steps << ": "
+      << " s, time_series.csv rows of steps";
+  for (const int k : steps)
+    out << ' ' << k;
+  out << ": "
       << check(continued.stats.steps == 2 &&
-               close(continued.time, 0.14, 0.14, 1e-12))
+               close(continued.time, 0.14, 0.14, 1e-12) &&
+               steps == std::vector<int>{5, 6, 7})
       << '\n';
 
   // A folder without a checkpoint: a clear error before any output.

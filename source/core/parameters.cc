@@ -1524,6 +1524,14 @@ namespace impinge
                     "is set together with <Output/Resume> = true: a resumed "
                     "run continues from its own checkpoint.");
       if (!initial_conditions.state_from_run.empty() &&
+          std::filesystem::weakly_canonical(
+            initial_conditions.state_from_run) ==
+            std::filesystem::weakly_canonical(output.directory))
+        input_error("Initial conditions/State from run",
+                    "names this run's own <Output/Directory>, whose files "
+                    "the run would overwrite; to continue a run, use "
+                    "<Output/Resume>.");
+      if (!initial_conditions.state_from_run.empty() &&
           physics.coupling == "one-way")
         input_error("Initial conditions/State from run",
                     "is not available with <Physics/Coupling> = one-way, "

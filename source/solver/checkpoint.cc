@@ -483,12 +483,13 @@ namespace impinge
       StateArchive  a(in, path + "/state.txt");
       state_visit(a, c);
     }
-    stats              = fresh_stats;
-    mobility           = fresh_mobility;
-    reference_residual = fresh_reference;
-    output_count       = fresh_output_count;
-    next_output_time   = fresh_output_time;
-    pvd_records        = fresh_pvd_records;
+    stats                      = fresh_stats;
+    mobility                   = fresh_mobility;
+    reference_residual         = fresh_reference;
+    reset_reference_after_step = true;
+    output_count               = fresh_output_count;
+    next_output_time           = fresh_output_time;
+    pvd_records                = fresh_pvd_records;
     // Profiles due before the checkpoint's time are not written.
     const auto &profile_times = prm.output.profile_times;
     next_profile              = 0;

@@ -719,6 +719,8 @@ namespace impinge
     const double initial_residual = reference_residual;
     residuals.push_back(residual);
     const auto &np = prm.newton;
+    if (np.verbose)
+      pcout << "    newton 0 |R| " << residual << std::endl;
     // At least one update: it carries the new boundary values, which the
     // residual of the guess does not see (constrained rows are zero).
     bool         converged         = false;
@@ -757,9 +759,14 @@ namespace impinge
         residual = trial_residual;
         residuals.push_back(residual);
         if (np.verbose)
-          pcout << "    newton " << newton_iterations << " |R| " << residual
-                << " alpha " << alpha << " |dx| " << update.l2_norm()
-                << std::endl;
+          {
+            pcout << "    newton " << newton_iterations << " |R| " << residual
+                  << " alpha " << alpha << " |dx| " << update.l2_norm()
+                  << " (v, u, p, phi:";
+            for (unsigned int b = 0; b < update.n_blocks(); ++b)
+              pcout << ' ' << update.block(b).l2_norm();
+            pcout << ')' << std::endl;
+          }
 
         // The update criterion compares with the first update of the step,
         // which carries the step's whole change: the residual alone has a
@@ -871,6 +878,11 @@ namespace impinge
             continue;
           }
         ++step_number;
+        if (reset_reference_after_step)
+          {
+            reference_residual         = 0.;
+            reset_reference_after_step = false;
+          }
         if (cfl_control)
           dt = fluid_time_step(dt_step);
         else

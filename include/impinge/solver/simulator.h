@@ -401,6 +401,10 @@ namespace impinge
     /** Hold the solid at rest (v = u = 0) whatever the coupling: set while
      * the initial velocity is projected. */
     bool hold_solid = false;
+    /** The first step from another run's state (interpolate_checkpoint())
+     * starts from a state that is not in discrete balance on this mesh;
+     * its residual is not a reference for the run's Newton tolerance. */
+    bool reset_reference_after_step = false;
     /** Owned displacement rows (block numbering) of the fluid's mesh
      * equation, for the preconditioner; set with solid_dof. */
     dealii::IndexSet mesh_rows;
