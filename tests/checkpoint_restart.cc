@@ -24,6 +24,7 @@
 
 using namespace dealii;
 using namespace impinge;
+using impinge_tests::agree;
 using impinge_tests::check;
 
 namespace
@@ -85,16 +86,6 @@ namespace
     s << in.rdbuf();
     return s.str();
   }
-
-  /** |a - b| <= tol scale. The resumed mesh numbers its cells and DoFs
-   * afresh (the straight run's numbering comes from its refinement
-   * history), so sums are taken in another order: equal to round-off, not
-   * bit for bit. */
-  bool
-  close(const double a, const double b, const double scale, const double tol)
-  {
-    return std::abs(a - b) <= tol * scale;
-  }
 } // namespace
 
 int
@@ -131,20 +122,23 @@ main(int argc, char **argv)
                            a.max_newton_per_step == b.max_newton_per_step;
   const double energy = a.max_energy, load = a.last.loads.on_solid.norm();
   const double volume = a.last.liquid_volume;
-  const bool   same_stats =
-    close(a.last.kinetic_energy, b.last.kinetic_energy, energy, 1e-10) &&
-    close(a.last.elastic_energy, b.last.elastic_energy, energy, 1e-10) &&
-    close(a.last.fluid_kinetic_energy,
+  // The resumed mesh numbers its cells and DoFs afresh (the straight run's
+  // numbering comes from its refinement history), so sums are taken in
+  // another order: equal to round-off, not bit for bit.
+  const bool same_stats =
+    agree(a.last.kinetic_energy, b.last.kinetic_energy, energy, 1e-10) &&
+    agree(a.last.elastic_energy, b.last.elastic_energy, energy, 1e-10) &&
+    agree(a.last.fluid_kinetic_energy,
           b.last.fluid_kinetic_energy,
           energy,
           1e-10) &&
-    close(a.interface_work, b.interface_work, energy, 1e-10) &&
-    close(a.external_work, b.external_work, energy, 1e-10) &&
-    close(a.adaptation_energy, b.adaptation_energy, energy, 1e-10) &&
-    close(a.max_energy_error, b.max_energy_error, energy, 1e-10) &&
-    close(a.last.liquid_volume, b.last.liquid_volume, volume, 1e-10) &&
-    close(a.max_volume_drift, b.max_volume_drift, 1., 1e-10) &&
-    close(a.last.loads.on_solid[1], b.last.loads.on_solid[1], load, 1e-10);
+    agree(a.interface_work, b.interface_work, energy, 1e-10) &&
+    agree(a.external_work, b.external_work, energy, 1e-10) &&
+    agree(a.adaptation_energy, b.adaptation_energy, energy, 1e-10) &&
+    agree(a.max_energy_error, b.max_energy_error, energy, 1e-10) &&
+    agree(a.last.liquid_volume, b.last.liquid_volume, volume, 1e-10) &&
+    agree(a.max_volume_drift, b.max_volume_drift, 1., 1e-10) &&
+    agree(a.last.loads.on_solid[1], b.last.loads.on_solid[1], load, 1e-10);
   bool same_state = straight.points.size() == resumed.points.size() &&
                     straight.block_norms.size() == resumed.block_norms.size();
   double point_scale = 0.;
@@ -152,9 +146,9 @@ main(int argc, char **argv)
     point_scale = std::max(point_scale, std::abs(x));
   for (unsigned int i = 0; same_state && i < straight.points.size(); ++i)
     same_state =
-      close(straight.points[i], resumed.points[i], point_scale, 1e-10);
+      agree(straight.points[i], resumed.points[i], point_scale, 1e-10);
   for (unsigned int i = 0; same_state && i < straight.block_norms.size(); ++i)
-    same_state = close(straight.block_norms[i],
+    same_state = agree(straight.block_norms[i],
                        resumed.block_norms[i],
                        straight.block_norms[i],
                        1e-10);
@@ -164,7 +158,7 @@ main(int argc, char **argv)
       << " J, load on the substrate " << a.last.loads.on_solid[1] << " N\n"
       << "part 1 wrote a checkpoint: " << check(wrote_checkpoint) << '\n'
       << "resumed run ends at the same time: "
-      << check(close(straight.time, resumed.time, straight.time, 1e-12)) << '\n'
+      << check(agree(straight.time, resumed.time, straight.time, 1e-12)) << '\n'
       << "time_series.csv and points.csv the same, byte for byte: "
       << check(same_series) << '\n'
       << "steps and Newton iterations the same: " << check(same_counts) << '\n'

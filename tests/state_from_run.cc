@@ -27,6 +27,7 @@
 
 using namespace dealii;
 using namespace impinge;
+using impinge_tests::agree;
 using impinge_tests::check;
 
 namespace
@@ -84,11 +85,6 @@ namespace
     return r;
   }
 
-  bool
-  close(const double a, const double b, const double scale, const double tol)
-  {
-    return std::abs(a - b) <= tol * scale;
-  }
 } // namespace
 
 int
@@ -147,16 +143,16 @@ main(int argc, char **argv)
       << " s, liquid volume " << a.liquid_volume << " m^3, solid kinetic "
       << "energy " << a.kinetic_energy << " J\n"
       << "second run starts at the checkpoint's time: "
-      << check(close(fine.time, coarse.time, coarse.time, 1e-12)) << '\n'
+      << check(agree(fine.time, coarse.time, coarse.time, 1e-12)) << '\n'
       << "on a finer mesh: " << check(fine.n_dofs > coarse.n_dofs) << '\n'
       << "u, v, p at the nine points the same to 1e-10 of their scale: "
       << check(same_points) << '\n'
       << "liquid volume the same to 1e-10: "
-      << check(close(a.liquid_volume, b.liquid_volume, a.liquid_volume, 1e-10))
+      << check(agree(a.liquid_volume, b.liquid_volume, a.liquid_volume, 1e-10))
       << '\n'
       << "solid kinetic energy the same to 1e-10: "
       << check(
-           close(a.kinetic_energy, b.kinetic_energy, a.kinetic_energy, 1e-10))
+           agree(a.kinetic_energy, b.kinetic_energy, a.kinetic_energy, 1e-10))
       << '\n';
 
   // Continued on the finer mesh: the steps count on from the checkpoint's
@@ -178,7 +174,7 @@ main(int argc, char **argv)
     out << ' ' << k;
   out << ": "
       << check(continued.stats.steps == 2 &&
-               close(continued.time, 0.14, 0.14, 1e-12) &&
+               agree(continued.time, 0.14, 0.14, 1e-12) &&
                steps == std::vector<int>{5, 6, 7})
       << '\n';
 

@@ -6,6 +6,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -70,6 +71,14 @@ namespace impinge_tests
       << ", 0.3\n  set Drop velocity = 0, -1\nend\n"
       << rest;
     return s.str();
+  }
+
+  /** |a - b| <= tol scale: agreement to a tolerance relative to the
+   * quantity's scale (not to |a|, which may pass through zero). */
+  inline bool
+  agree(const double a, const double b, const double scale, const double tol)
+  {
+    return std::abs(a - b) <= tol * scale;
   }
 
   /** The answer of an assertion in the expected output. */
