@@ -8,7 +8,8 @@
 // interpolation is exact: the point values (u, v, p at nine points in the
 // drop, the gas and the substrate), the liquid volume and the solid's
 // kinetic energy must be those of the first run to round-off, and the
-// second run must continue at the checkpoint's time and step. The first
+// second run must continue at the checkpoint's time and step, and resume
+// from its own checkpoint with <Output/Resume> in the same file. The first
 // run is made on one rank, so the 2-rank variant reads a checkpoint written
 // by another number of ranks. A folder without a checkpoint must stop with
 // a message naming the entry.
@@ -35,7 +36,8 @@ namespace
   std::string
   input(const std::string &directory,
         const double       end_time,
-        const std::string &state_from_run)
+        const std::string &state_from_run,
+        const bool         resume = false)
   {
     std::ostringstream rest;
     rest << "subsection Time stepping\n  set Scheme = BDF2\n"
@@ -48,7 +50,8 @@ namespace
          << "  set Progress = false\n"
          << "  set Points = 0.1, 0; 0.2, 0.3; 0.05, 0.45; 0.3, 0.1; "
             "0.6, 0.6; 0.9, 0.9; 0.4, -0.1; 0.15, -0.35; 0.8, -0.45\n"
-         << "  set Checkpoint interval = 5\nend\n";
+         << "  set Checkpoint interval = 5\n"
+         << "  set Resume = " << (resume ? "true" : "false") << "\nend\n";
     if (!state_from_run.empty())
       rest << "subsection Initial conditions\n  set State from run = "
            << state_from_run << "\nend\n";
@@ -157,25 +160,42 @@ main(int argc, char **argv)
 
   // Continued on the finer mesh: the steps count on from the checkpoint's
   // (the first column of time_series.csv: its initial row and two steps).
-  const Result     continued = run(input("fine", 0.14, "coarse"), true);
-  std::vector<int> steps;
-  if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
-    {
-      std::ifstream in("fine/time_series.csv");
-      std::string   line;
-      std::getline(in, line);
-      while (std::getline(in, line))
-        steps.push_back(std::stoi(line.substr(0, line.find(','))));
-    }
-  steps = Utilities::MPI::broadcast(MPI_COMM_WORLD, steps, 0);
+  const auto rows = []() {
+    std::vector<int> steps;
+    if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+      {
+        std::ifstream in("fine/time_series.csv");
+        std::string   line;
+        std::getline(in, line);
+        while (std::getline(in, line))
+          steps.push_back(std::stoi(line.substr(0, line.find(','))));
+      }
+    return Utilities::MPI::broadcast(MPI_COMM_WORLD, steps, 0);
+  };
+  const auto print = [&](const std::vector<int> &steps) {
+    for (const int k : steps)
+      out << ' ' << k;
+    out << ": ";
+  };
+  const Result continued = run(input("fine", 0.14, "coarse"), true);
+  const auto   steps     = rows();
   out << "continued on the finer mesh to t = " << continued.time
       << " s, time_series.csv rows of steps";
-  for (const int k : steps)
-    out << ' ' << k;
-  out << ": "
-      << check(continued.stats.steps == 2 &&
+  print(steps);
+  out << check(continued.stats.steps == 2 &&
                agree(continued.time, 0.14, 0.14, 1e-12) &&
                steps == std::vector<int>{5, 6, 7})
+      << '\n';
+
+  // The same file with <Output/Resume>: the run continues from its own
+  // checkpoint (step 7), not from the other run's (step 5).
+  const Result resumed       = run(input("fine", 0.16, "coarse", true), true);
+  const auto   resumed_steps = rows();
+  out << "resumed with the same file to t = " << resumed.time
+      << " s, rows of steps";
+  print(resumed_steps);
+  out << check(agree(resumed.time, 0.16, 0.16, 1e-12) &&
+               resumed_steps == std::vector<int>{5, 6, 7, 8})
       << '\n';
 
   // A folder without a checkpoint: a clear error before any output.

@@ -1004,7 +1004,9 @@ namespace impinge
                         "starts at the checkpoint's time and step, with its "
                         "solution (both time levels of BDF2) interpolated "
                         "onto this mesh, and the entries above are not used. "
-                        "Empty: off.");
+                        "With <Output/Resume> = true the run continues from "
+                        "its own checkpoint instead, so a run started from "
+                        "another resumes with the same file. Empty: off.");
       prm.declare_entry("State mesh file",
                         "",
                         Patterns::Anything(),
@@ -1519,10 +1521,6 @@ namespace impinge
                     "= true, but <Output/Directory> = '" + output.directory +
                       "' holds no checkpoint (written with <Output/"
                       "Checkpoint interval>).");
-      if (!initial_conditions.state_from_run.empty() && output.resume)
-        input_error("Initial conditions/State from run",
-                    "is set together with <Output/Resume> = true: a resumed "
-                    "run continues from its own checkpoint.");
       if (!initial_conditions.state_from_run.empty() &&
           std::filesystem::weakly_canonical(
             initial_conditions.state_from_run) ==

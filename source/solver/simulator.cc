@@ -103,6 +103,7 @@ namespace impinge
       load_checkpoint();
     else
       {
+        // A resumed run (above) takes its own checkpoint, not this one.
         const bool from_run = !prm.initial_conditions.state_from_run.empty();
         triangulation.refine_global(prm.refinement.initial_global_refinements);
         refine_regions();
