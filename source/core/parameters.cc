@@ -512,11 +512,21 @@ namespace impinge
                         Patterns::Integer(0, 30),
                         "Halvings of the Newton update before it is taken "
                         "as it is [-].");
+      prm.declare_entry(
+        "Extrapolated initial guess",
+        "true",
+        Patterns::Bool(),
+        "With Time stepping/Scheme = BDF2: start each step from "
+        "x_n + (dt/dt_prev) (x_n - x_{n-1}) instead of x_n, with the boundary "
+        "values of the new time. false: from x_n.");
       prm.declare_entry("Verbose",
                         "false",
                         Patterns::Bool(),
                         "Print |R|, the line-search factor and |dx| of every "
-                        "Newton iteration.");
+                        "Newton iteration, also per block (v, u, p, phi); the "
+                        "largest residual entry with its component and "
+                        "support point; the smallest det F of a moving fluid "
+                        "mesh; the relative residual of each direct solve.");
       prm.leave_subsection();
     }
 
@@ -532,6 +542,7 @@ namespace impinge
       max_iterations        = prm.get_integer("Maximum iterations");
       line_search           = prm.get_bool("Line search");
       max_line_search_steps = prm.get_integer("Maximum line search steps");
+      extrapolate           = prm.get_bool("Extrapolated initial guess");
       verbose               = prm.get_bool("Verbose");
       prm.leave_subsection();
     }

@@ -511,6 +511,16 @@ namespace impinge
           static_cast<const Epetra_MultiVector *>(&b.trilinos_vector())));
         check(direct_factorization->Solve(), "solve");
       }
+    if (prm.newton.verbose)
+      {
+        // The direct solve's own residual: a pivot-starved factorisation
+        // shows here before it shows as a Newton iteration that stalls.
+        TrilinosWrappers::MPI::Vector r(locally_owned, mpi_communicator);
+        monolithic_matrix.vmult(r, x);
+        r -= b;
+        pcout << "    direct solve |Ax - b|/|b| " << r.l2_norm() / b.l2_norm()
+              << std::endl;
+      }
 
     types::global_dof_index offset = 0;
     for (unsigned int blk = 0; blk < Layout::n_blocks; ++blk)

@@ -614,10 +614,30 @@ namespace impinge
     preconditioner_is_current = false;
     const double t_new        = current_time + dt;
 
-    // Initial guess: the old state; the first update brings the boundary
-    // values of t_new (increment_constraints).
+    // Initial guess: the old state, whose first update brings the boundary
+    // values of t_new (increment_constraints); or, with BDF2, the linear
+    // extrapolation of the last two levels with the values of t_new set.
+    // From x_n the BDF2 rates at the guess, (x_{n-1} - x_n)/(2 dt), are minus
+    // half of the step's: in Turek-Hron FSI2 the first update then moved the
+    // pressure by its own size and the second took it back.
     make_constraints(t_new, current_time);
-    current = old;
+    const bool partitioned = prm.physics.coupling == "partitioned" &&
+                             has_fluid && has_solid && !hold_solid;
+    const bool extrapolate = prm.newton.extrapolate && !partitioned &&
+                             prm.time_stepping.scheme == TimeScheme::bdf2 &&
+                             previous_dt > 0.;
+    if (extrapolate)
+      {
+        const double r = dt / previous_dt;
+        BlockVector  older_owned(owned_partitioning, mpi_communicator);
+        older_owned = older;
+        owned_work  = old;
+        owned_work.sadd(1. + r, -r, older_owned);
+        constraints.distribute(owned_work);
+        current = owned_work;
+      }
+    else
+      current = old;
     if (has_fluid && prm.fluid.curvature_form())
       compute_curvature();
 
@@ -627,14 +647,14 @@ namespace impinge
     std::vector<double> residuals;
 
     // The initial projection holds the solid: nothing to partition.
-    const bool converged = prm.physics.coupling == "partitioned" && has_fluid &&
-                               has_solid && !hold_solid ?
-                             partitioned_solve(dt, residuals) :
-                             newton_solve(dt,
-                                          increment_constraints,
-                                          newton_constraints,
-                                          nullptr,
-                                          residuals);
+    const bool converged =
+      partitioned ?
+        partitioned_solve(dt, residuals) :
+        newton_solve(dt,
+                     extrapolate ? newton_constraints : increment_constraints,
+                     newton_constraints,
+                     nullptr,
+                     residuals);
     if (!converged)
       {
         step_failure = "Newton did not converge";
@@ -720,8 +740,52 @@ namespace impinge
     const double initial_residual = reference_residual;
     residuals.push_back(residual);
     const auto &np = prm.newton;
+    // Per block (v, u, p, phi) of the last assembled residual.
+    const auto print_blocks = [&](const BlockVector &x) {
+      for (unsigned int b = 0; b < x.n_blocks(); ++b)
+        pcout << ' ' << x.block(b).l2_norm();
+      pcout << ')';
+    };
+    // Where the residual is largest: its component and the support point
+    // (reference configuration), to find the term that holds Newton back.
+    const auto print_largest = [&]() {
+      const std::vector<Point<dim>>       &unit = fe.get_unit_support_points();
+      std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
+      std::array<double, 4>                largest{{-1., 0., 0., 0.}};
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            cell->get_dof_indices(local_dofs);
+            for (unsigned int i = 0; i < local_dofs.size(); ++i)
+              if (locally_owned.is_element(local_dofs[i]) &&
+                  std::abs(system_rhs(local_dofs[i])) > largest[0])
+                {
+                  const Point<dim> x =
+                    cell->reference_cell()
+                      .template get_default_linear_mapping<dim>()
+                      .transform_unit_to_real_cell(cell, unit[i]);
+                  largest = {{std::abs(system_rhs(local_dofs[i])),
+                              double(fe.system_to_component_index(i).first),
+                              x[0],
+                              x[1]}};
+                }
+          }
+      const auto all = Utilities::MPI::all_gather(mpi_communicator, largest);
+      for (const auto &a : all)
+        if (a[0] > largest[0])
+          largest = a;
+      pcout << " largest " << largest[0] << " in component " << int(largest[1])
+            << " at (" << largest[2] << ", " << largest[3] << ')';
+      if (has_fluid && prm.fluid.mesh_motion != "none")
+        pcout << " min det F " << min_mesh_jacobian();
+    };
     if (np.verbose)
-      pcout << "    newton 0 |R| " << residual << std::endl;
+      {
+        pcout << "    newton 0 |R| " << residual << " (v, u, p, phi:";
+        print_blocks(system_rhs);
+        print_largest();
+        pcout << std::endl;
+      }
     // At least one update: it carries the new boundary values, which the
     // residual of the guess does not see (constrained rows are zero).
     bool         converged         = false;
@@ -740,7 +804,14 @@ namespace impinge
         ++iterations;
         ++newton_iterations;
 
-        // Backtracking line search on |R|.
+        // Backtracking line search on |R|. On a moving fluid mesh a trial
+        // must also keep det F > 0 at every fluid quadrature point: the
+        // residual of a folded mesh can be smaller than the current one (the
+        // stiffening is bounded at J = 1e-2), and in Turek-Hron FSI2 at
+        // level 2 a first update that folded cells at the beam's tip (det F
+        // -4.4) was taken and Newton then stalled.
+        const bool watch_mesh =
+          has_fluid && has_solid && prm.fluid.mesh_motion == "harmonic";
         owned_work            = current;
         double alpha          = 1.;
         double trial_residual = 0.;
@@ -753,7 +824,10 @@ namespace impinge
             // The first update must be taken whole when it carries the
             // boundary values.
             if ((first && first_carries_values) || !np.line_search ||
-                trial_residual < residual || ls >= np.max_line_search_steps)
+                ls >= np.max_line_search_steps)
+              break;
+            if (trial_residual < residual &&
+                (!watch_mesh || min_mesh_jacobian() > 0.))
               break;
             alpha *= 0.5;
           }
@@ -762,11 +836,12 @@ namespace impinge
         if (np.verbose)
           {
             pcout << "    newton " << newton_iterations << " |R| " << residual
-                  << " alpha " << alpha << " |dx| " << update.l2_norm()
                   << " (v, u, p, phi:";
-            for (unsigned int b = 0; b < update.n_blocks(); ++b)
-              pcout << ' ' << update.block(b).l2_norm();
-            pcout << ')' << std::endl;
+            print_blocks(system_rhs);
+            print_largest();
+            pcout << " alpha " << alpha << " |dx| " << update.l2_norm() << " (";
+            print_blocks(update);
+            pcout << std::endl;
           }
 
         // The update criterion compares with the first update of the step,
@@ -776,6 +851,17 @@ namespace impinge
         const double update_norm = alpha * update.l2_norm();
         if (first)
           first_update_norm = update_norm;
+        // From the extrapolated guess the first update is only the guess's
+        // correction, round-off where the guess is exact (a uniform flow on
+        // a prescribed moving mesh): the step's change is x^(1) - x^n.
+        if (first && rows == nullptr && !first_carries_values)
+          {
+            BlockVector last_level(owned_partitioning, mpi_communicator);
+            last_level = old;
+            owned_work = current;
+            owned_work -= last_level;
+            first_update_norm = owned_work.l2_norm();
+          }
         converged =
           single_update ||
           residual <=

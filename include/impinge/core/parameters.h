@@ -253,7 +253,11 @@ namespace impinge
       unsigned int max_iterations              = 20;
       bool         line_search                 = true;
       unsigned int max_line_search_steps       = 6;
-      bool         verbose                     = false;
+      /** Start BDF2 steps from the state extrapolated linearly from the two
+       * previous levels: the guess then has the step's mesh velocity and
+       * acceleration, not minus half of them. */
+      bool extrapolate = true;
+      bool verbose     = false;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

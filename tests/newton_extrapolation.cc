@@ -1,0 +1,100 @@
+// With BDF2, each step's Newton iteration starts from the state extrapolated
+// linearly from the last two time levels (<Newton/Extrapolated initial
+// guess>, the default) instead of from the last level. The guess changes the
+// path, not the answer: the coupled drop on the soft substrate (tests.h),
+// BDF2, adapted every second step so that the extrapolation also runs on
+// transferred levels, is run 10 steps with and without it. The point values
+// (u, v, p at nine points in the drop, the gas and the substrate), the
+// liquid volume and the solid's kinetic energy must agree to 1e-6 of their
+// scale (Newton stops at 1e-8 of the reference residual), and the
+// extrapolated guess must need fewer Newton iterations in all.
+
+#include <deal.II/base/mpi.h>
+
+#include <impinge/core/types.h>
+#include <impinge/solver/simulator.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "tests.h"
+
+using namespace dealii;
+using namespace impinge;
+using impinge_tests::agree;
+using impinge_tests::check;
+
+namespace
+{
+  struct Result
+  {
+    RunStatistics       stats;
+    std::vector<double> points;
+    double              time = 0.;
+  };
+
+  Result
+  run(const bool extrapolate)
+  {
+    std::ostringstream rest;
+    rest << "subsection Time stepping\n  set Scheme = BDF2\n"
+         << "  set End time = 0.2\nend\n"
+         << "subsection Mesh refinement\n  set Refinement interval = 2\nend\n"
+         << "subsection Linear solver\n  set Method = direct\nend\n"
+         << "subsection Newton\n  set Extrapolated initial guess = "
+         << (extrapolate ? "true" : "false") << "\nend\n"
+         << "subsection Output\n  set Directory = "
+         << (extrapolate ? "extrapolated" : "last_level") << "\n"
+         << "  set Progress = false\n"
+         << "  set Points = 0.1, 0; 0.2, 0.3; 0.05, 0.45; 0.3, 0.1; "
+            "0.6, 0.6; 0.9, 0.9; 0.4, -0.1; 0.15, -0.35; 0.8, -0.45\nend\n";
+    Parameters::All  parameters;
+    ParameterHandler prm;
+    parameters.read_from_string(
+      impinge_tests::drop_on_soft_substrate(true, "", rest.str()), prm);
+    Simulator sim(parameters, MPI_COMM_WORLD);
+    sim.run();
+    return {sim.statistics(), sim.point_values(), sim.time()};
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  auto                            &out = impinge_tests::output();
+  out << std::setprecision(4);
+
+  const Result a = run(true), b = run(false);
+
+  double scale = 0., difference = 0.;
+  for (const double x : b.points)
+    scale = std::max(scale, std::abs(x));
+  const bool same_size = a.points.size() == b.points.size();
+  for (unsigned int i = 0; same_size && i < a.points.size(); ++i)
+    difference = std::max(difference, std::abs(a.points[i] - b.points[i]));
+  const auto &la = a.stats.last, &lb = b.stats.last;
+
+  out << "both runs: " << a.stats.steps << " and " << b.stats.steps
+      << " steps to t = " << a.time << " and " << b.time << " s\n"
+      << "liquid volume " << lb.liquid_volume << " m^3, solid kinetic energy "
+      << lb.kinetic_energy << " J\n"
+      << "u, v, p at the nine points agree to 1e-6 of their scale: "
+      << check(same_size && difference <= 1e-6 * scale) << '\n'
+      << "liquid volume agrees to 1e-6: "
+      << check(agree(la.liquid_volume, lb.liquid_volume, lb.liquid_volume, 1e-6))
+      << '\n'
+      << "solid kinetic energy agrees to 1e-6: "
+      << check(
+           agree(la.kinetic_energy, lb.kinetic_energy, lb.kinetic_energy, 1e-6))
+      << '\n'
+      << "fewer Newton iterations from the extrapolated guess: "
+      << check(a.stats.newton_iterations < b.stats.newton_iterations) << '\n';
+  // The counts themselves depend on round-off near the tolerance; they go
+  // to the terminal, not into the compared output.
+  if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    std::cout << "Newton iterations: extrapolated " << a.stats.newton_iterations
+              << ", from the last level " << b.stats.newton_iterations
+              << "; largest point difference " << difference << " of "
+              << scale << std::endl;
+}
