@@ -809,7 +809,7 @@ namespace impinge
         // residual of a folded mesh can be smaller than the current one (the
         // stiffening is bounded at J = 1e-2), and in Turek-Hron FSI2 at
         // level 2 a first update that folded cells at the beam's tip (det F
-        // -4.4) was taken and Newton then stalled.
+        // -4.4) had the smaller residual and was taken.
         const bool watch_mesh =
           has_fluid && has_solid && prm.fluid.mesh_motion == "harmonic";
         owned_work            = current;
