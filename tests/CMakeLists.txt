@@ -34,9 +34,12 @@ foreach(_file ${_bad_inputs})
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 
-# The rising bubble runs Hysing's case to t = 3 (600 steps on 2 ranks, about
-# 7 minutes on two cores): longer than the harness's default limit.
+# The rising bubble runs Hysing's case to t = 3 (600 steps on 2 ranks, 17-20
+# minutes when it shares the two cores with the rest of the suite): longer
+# than the harness's default limit, and the test that sets the suite's wall
+# time. A high COST makes ctest -j start it first, also on a clean clone that
+# has no cost data yet, so the short tests run beside it instead of after it.
 if(TEST tests/rising_bubble.mpirun=2.release)
   set_tests_properties(tests/rising_bubble.mpirun=2.release PROPERTIES
-    TIMEOUT 2400)
+    TIMEOUT 2400 COST 100000)
 endif()

@@ -324,9 +324,17 @@ main(int argc, char **argv)
     const double jac  = std::abs(mesh_stiffness(3., 0.5, 2., 0.5, 2.) - 3.);
     const double floor =
       std::abs(mesh_stiffness(3., 1., 1., -0.5, 1.) - 3. / 1e-2);
+    // With the stretch exponent: (J^-2 + J^2 - 1) is 1 at J = 1, 4 + 0.25 -
+    // 1 at J = 1/2 and 0.25 + 4 - 1 at J = 2: a cell stretched twice is as
+    // stiff as one compressed twice, where J^-2 alone gives 0.25.
+    const double stretch =
+      std::abs(mesh_stiffness(3., 1., 1., 2., 2., 2.) - 3. * 3.25) +
+      std::abs(mesh_stiffness(3., 1., 1., 0.5, 2., 2.) - 3. * 3.25) +
+      std::abs(mesh_stiffness(3., 1., 1., 1., 2., 2.) - 3.);
     out << "mesh stiffness: size factor: " << (size < 1e-14 ? "yes" : "NO")
         << ", Jacobian factor: " << (jac < 1e-14 ? "yes" : "NO")
         << ", bounded at an inverted cell: " << (floor < 1e-10 ? "yes" : "NO")
+        << ", stretched as compressed: " << (stretch < 1e-13 ? "yes" : "NO")
         << std::endl;
   }
   // Density-scaled surface force: the weight's mean over the profile is 1

@@ -35,7 +35,8 @@ namespace
     fluid << "  set SUPG = " << (supg ? "true" : "false")
           << "\n  set Surface force = " << (curvature ? "curvature" : "stress")
           << "\n  set Mesh size exponent = " << (stiffened ? 2 : 1)
-          << "\n  set Mesh Jacobian exponent = " << (stiffened ? 2 : 0) << "\n";
+          << "\n  set Mesh Jacobian exponent = " << (stiffened ? 2 : 0)
+          << "\n  set Mesh stretch exponent = " << (stiffened ? 2 : 0) << "\n";
     return impinge_tests::drop_on_soft_substrate(
       axisymmetric,
       fluid.str(),

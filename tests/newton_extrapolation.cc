@@ -67,12 +67,7 @@ main(int argc, char **argv)
 
   const Result a = run(true), b = run(false);
 
-  double scale = 0., difference = 0.;
-  for (const double x : b.points)
-    scale = std::max(scale, std::abs(x));
-  const bool same_size = a.points.size() == b.points.size();
-  for (unsigned int i = 0; same_size && i < a.points.size(); ++i)
-    difference = std::max(difference, std::abs(a.points[i] - b.points[i]));
+  const auto  points = impinge_tests::largest_difference(a.points, b.points);
   const auto &la = a.stats.last, &lb = b.stats.last;
 
   out << "both runs: " << a.stats.steps << " and " << b.stats.steps
@@ -80,9 +75,10 @@ main(int argc, char **argv)
       << "liquid volume " << lb.liquid_volume << " m^3, solid kinetic energy "
       << lb.kinetic_energy << " J\n"
       << "u, v, p at the nine points agree to 1e-6 of their scale: "
-      << check(same_size && difference <= 1e-6 * scale) << '\n'
+      << check(points.within(1e-6)) << '\n'
       << "liquid volume agrees to 1e-6: "
-      << check(agree(la.liquid_volume, lb.liquid_volume, lb.liquid_volume, 1e-6))
+      << check(
+           agree(la.liquid_volume, lb.liquid_volume, lb.liquid_volume, 1e-6))
       << '\n'
       << "solid kinetic energy agrees to 1e-6: "
       << check(
@@ -95,6 +91,6 @@ main(int argc, char **argv)
   if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
     std::cout << "Newton iterations: extrapolated " << a.stats.newton_iterations
               << ", from the last level " << b.stats.newton_iterations
-              << "; largest point difference " << difference << " of "
-              << scale << std::endl;
+              << "; largest point difference " << points.largest << " of "
+              << points.scale << std::endl;
 }

@@ -131,15 +131,8 @@ main(int argc, char **argv)
   }
   const Result fine = run(input("fine", 0.1, "coarse"), false);
 
-  double point_scale = 0.;
-  for (const double x : coarse.points)
-    point_scale = std::max(point_scale, std::abs(x));
-  bool   same_points = coarse.points.size() == fine.points.size();
-  double max_error   = 0.;
-  for (unsigned int i = 0; same_points && i < coarse.points.size(); ++i)
-    max_error =
-      std::max(max_error, std::abs(coarse.points[i] - fine.points[i]));
-  same_points   = same_points && max_error <= 1e-10 * point_scale;
+  const bool same_points =
+    impinge_tests::largest_difference(fine.points, coarse.points).within(1e-10);
   const auto &a = coarse.stats.last, &b = fine.stats.last;
 
   out << "first run: " << coarse.stats.steps << " steps to t = " << coarse.time

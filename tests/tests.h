@@ -6,6 +6,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -13,6 +14,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace impinge_tests
 {
@@ -79,6 +81,38 @@ namespace impinge_tests
   agree(const double a, const double b, const double scale, const double tol)
   {
     return std::abs(a - b) <= tol * scale;
+  }
+
+  /** How far two lists of point values are apart, against their scale. */
+  struct PointDifference
+  {
+    /** The lists have the same length (else the difference is meaningless). */
+    bool same_size;
+    /** max_i |a_i - b_i|. */
+    double largest;
+    /** max_i |b_i|: the values' scale. */
+    double scale;
+
+    /** The lists agree to @p tol of their scale. */
+    bool
+    within(const double tol) const
+    {
+      return same_size && largest <= tol * scale;
+    }
+  };
+
+  /** The largest pointwise difference of @p a and @p b and the scale of
+   * @p b, so that tests compare point values relative to the field's size
+   * rather than to each value (many pass through zero). */
+  inline PointDifference
+  largest_difference(const std::vector<double> &a, const std::vector<double> &b)
+  {
+    PointDifference d{a.size() == b.size(), 0., 0.};
+    for (const double x : b)
+      d.scale = std::max(d.scale, std::abs(x));
+    for (unsigned int i = 0; d.same_size && i < a.size(); ++i)
+      d.largest = std::max(d.largest, std::abs(a[i] - b[i]));
+    return d;
   }
 
   /** The answer of an assertion in the expected output. */

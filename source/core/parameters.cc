@@ -527,6 +527,15 @@ namespace impinge
                         "largest residual entry with its component and "
                         "support point; the smallest det F of a moving fluid "
                         "mesh; the relative residual of each direct solve.");
+      prm.declare_entry(
+        "Check Jacobian",
+        "false",
+        Patterns::Bool(),
+        "Diagnostic: at every Newton iteration print, per block, "
+        "|R(x + e dx) - R(x) - e J dx| / |e J dx| for e = 1e-2, 1e-4, 1e-6 "
+        "of the update dx, and where the difference is largest. With an "
+        "exact Jacobian it falls in proportion to e down to round-off. "
+        "Two residual assemblies per e and iteration.");
       prm.leave_subsection();
     }
 
@@ -544,6 +553,7 @@ namespace impinge
       max_line_search_steps = prm.get_integer("Maximum line search steps");
       extrapolate           = prm.get_bool("Extrapolated initial guess");
       verbose               = prm.get_bool("Verbose");
+      check_jacobian        = prm.get_bool("Check Jacobian");
       prm.leave_subsection();
     }
 
@@ -1229,6 +1239,15 @@ namespace impinge
                         "J^-beta [-], J = det F of the mesh motion: a "
                         "compressed cell stiffens and passes the motion on to "
                         "better-shaped ones.");
+      prm.declare_entry(
+        "Mesh stretch exponent",
+        "0",
+        Patterns::Double(0.),
+        "gamma of the harmonic mesh stiffness k_f (h_f/h_K)^chi (J^-beta + "
+        "J^gamma - 1) [-]: a stretched cell stiffens too, so that the "
+        "stretching spreads over many cells instead of one layer (which "
+        "J^-beta alone, softening stretched cells, lets happen). 0: off; "
+        "gamma = beta keeps the factor's slope zero at J = 1.");
       prm.declare_entry("Minimum mesh Jacobian",
                         "0.1",
                         Patterns::Double(0., 1.),
@@ -1277,6 +1296,7 @@ namespace impinge
       minimum_mesh_jacobian      = prm.get_double("Minimum mesh Jacobian");
       mesh_size_exponent         = prm.get_double("Mesh size exponent");
       mesh_jacobian_exponent     = prm.get_double("Mesh Jacobian exponent");
+      mesh_stretch_exponent      = prm.get_double("Mesh stretch exponent");
       phase_field_limiter        = prm.get_bool("Phase field limiter");
       prm.enter_subsection("Mesh displacement");
       mesh_displacement.parse_parameters(prm);

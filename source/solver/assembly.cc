@@ -68,6 +68,7 @@ namespace impinge
       double finest_h;   ///< h_f: finest cell edge [m]
       double mesh_chi;   ///< size exponent of the mesh stiffness [-]
       double mesh_beta;  ///< Jacobian exponent of the mesh stiffness [-]
+      double mesh_gamma; ///< stretch exponent of the mesh stiffness [-]
       unsigned int velocity_degree;
 
       template <typename Number>
@@ -298,7 +299,8 @@ namespace impinge
                                                               size_ratio,
                                                               fc.mesh_chi,
                                                               g.J,
-                                                              fc.mesh_beta) :
+                                                              fc.mesh_beta,
+                                                              fc.mesh_gamma) :
                                                Number(0.);
 
           // dv/dt and the convective velocity a = v - w, w = du/dt, of the
@@ -912,6 +914,7 @@ namespace impinge
       c.mesh_scale      = f.liquid_density / dt * c.finest_h * c.finest_h;
       c.mesh_chi        = f.mesh_size_exponent;
       c.mesh_beta       = f.mesh_jacobian_exponent;
+      c.mesh_gamma      = f.mesh_stretch_exponent;
       c.velocity_degree = prm.finite_elements.velocity_degree;
       return c;
     }

@@ -16,9 +16,12 @@
 #include <impinge/solver/functions.h>
 #include <impinge/solver/simulator.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include <Amesos_BaseSolver.h>
@@ -803,6 +806,8 @@ namespace impinge
         update_constraints.distribute(update);
         ++iterations;
         ++newton_iterations;
+        if (np.check_jacobian && rows == nullptr)
+          check_jacobian(dt, update, update_constraints, print_largest);
 
         // Backtracking line search on |R|. On a moving fluid mesh a trial
         // must also keep det F > 0 at every fluid quadrature point: the
@@ -815,6 +820,7 @@ namespace impinge
         owned_work            = current;
         double alpha          = 1.;
         double trial_residual = 0.;
+        bool   exhausted      = false;
         for (unsigned int ls = 0;; ++ls)
           {
             trial = owned_work;
@@ -823,13 +829,30 @@ namespace impinge
             trial_residual = residual_norm();
             // The first update must be taken whole when it carries the
             // boundary values.
-            if ((first && first_carries_values) || !np.line_search ||
-                ls >= np.max_line_search_steps)
+            if ((first && first_carries_values) || !np.line_search)
               break;
+            if (ls >= np.max_line_search_steps)
+              {
+                exhausted = true;
+                break;
+              }
             if (trial_residual < residual &&
                 (!watch_mesh || min_mesh_jacobian() > 0.))
               break;
             alpha *= 0.5;
+          }
+        // No step length keeps the mesh unfolded: the update direction is
+        // useless, and iterating on from a folded mesh only diverges. Fail the
+        // step, which is then retried with a smaller time step.
+        if (exhausted && watch_mesh && min_mesh_jacobian() <= 0.)
+          {
+            if (np.verbose)
+              pcout << "    newton " << newton_iterations
+                    << ": no line-search step keeps det F > 0 (min det F "
+                    << min_mesh_jacobian() << "); the step fails" << std::endl;
+            residual = trial_residual;
+            residuals.push_back(residual);
+            return false;
           }
         residual = trial_residual;
         residuals.push_back(residual);
@@ -872,6 +895,152 @@ namespace impinge
           break;
       }
     return converged;
+  }
+
+  void
+  Simulator::check_jacobian(const double                     dt,
+                            const BlockVector               &update,
+                            const AffineConstraints<double> &update_constraints,
+                            const std::function<void()>     &print_largest)
+  {
+    // The assembled right-hand side is -R(x) and the matrix J(x), both with
+    // the update's constraints: constrained rows carry no residual, so the
+    // product's entries there are dropped.
+    BlockVector rhs(owned_partitioning, mpi_communicator);
+    BlockVector product(owned_partitioning, mpi_communicator);
+    BlockVector x(owned_partitioning, mpi_communicator);
+    BlockVector difference(owned_partitioning, mpi_communicator);
+    rhs = system_rhs;
+    x   = current;
+    system_matrix.vmult(product, update);
+    const IndexSet owned = product.locally_owned_elements();
+    for (const auto &line : update_constraints.get_lines())
+      if (owned.is_element(line.index))
+        product(line.index) = 0.;
+    product.compress(VectorOperation::insert);
+
+    for (const double e : {1e-2, 1e-4, 1e-6})
+      {
+        difference = x;
+        difference.add(e, update);
+        current = difference;
+        assemble(false, dt);
+        // -R(x + e dx) + R(x) + e J dx
+        difference = system_rhs;
+        difference -= rhs;
+        difference.add(e, product);
+        pcout << "      jacobian check e " << e
+              << " |dR - e J dx|/|e J dx| (v, u, p, phi):";
+        for (unsigned int b = 0; b < difference.n_blocks(); ++b)
+          {
+            const double scale = e * product.block(b).l2_norm();
+            pcout << ' '
+                  << (scale > 0. ? difference.block(b).l2_norm() / scale : 0.);
+          }
+        system_rhs = difference;
+        print_largest();
+        pcout << std::endl;
+      }
+
+    // The column of the DoF with the largest residual entry, by a finite
+    // difference of its own: the rows whose derivative the matrix misses.
+    std::array<double, 2> worst{{-1., 0.}};
+    for (const auto i : owned)
+      if (std::abs(rhs(i)) > worst[0])
+        worst = {{std::abs(rhs(i)), double(i)}};
+    for (const auto &w : Utilities::MPI::all_gather(mpi_communicator, worst))
+      if (w[0] > worst[0])
+        worst = w;
+    const auto j = types::global_dof_index(worst[1]);
+    double     xj =
+      Utilities::MPI::sum(owned.is_element(j) ? x(j) : 0., mpi_communicator);
+    const double h = 1e-7 * std::max(1., std::abs(xj));
+    BlockVector  unit(owned_partitioning, mpi_communicator);
+    if (owned.is_element(j))
+      unit(j) = 1.;
+    unit.compress(VectorOperation::insert);
+    system_matrix.vmult(product, unit);
+    difference = x;
+    difference.add(h, unit);
+    current = difference;
+    assemble(false, dt);
+    // dR/dx_j - A e_j, with dR/dx_j = -(rhs(x + h e_j) - rhs(x)) / h.
+    difference = rhs;
+    difference -= system_rhs;
+    difference *= 1. / h;
+    difference -= product;
+    for (const auto &line : update_constraints.get_lines())
+      if (owned.is_element(line.index))
+        difference(line.index) = 0.;
+    difference.compress(VectorOperation::insert);
+
+    // Component and support point (reference configuration) of the owned
+    // rows with the largest differences.
+    std::map<types::global_dof_index, std::array<double, 6>> rows;
+    {
+      std::vector<std::pair<double, types::global_dof_index>> sorted;
+      for (const auto i : owned)
+        sorted.emplace_back(std::abs(difference(i)), i);
+      const std::size_t n = std::min<std::size_t>(4, sorted.size());
+      std::partial_sort(sorted.begin(),
+                        sorted.begin() + n,
+                        sorted.end(),
+                        [](const auto &a, const auto &b) {
+                          return a.first > b.first;
+                        });
+      for (std::size_t k = 0; k < n; ++k)
+        rows[sorted[k].second] = {{difference(sorted[k].second),
+                                   product(sorted[k].second),
+                                   -1.,
+                                   0.,
+                                   0.,
+                                   double(sorted[k].second)}};
+      if (owned.is_element(j))
+        rows[j] = {{difference(j), product(j), -1., 0., 0., double(j)}};
+    }
+    const std::vector<Point<dim>> &unit_points = fe.get_unit_support_points();
+    std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(local_dofs);
+          for (unsigned int i = 0; i < local_dofs.size(); ++i)
+            {
+              const auto it = rows.find(local_dofs[i]);
+              if (it != rows.end() && it->second[2] < 0.)
+                {
+                  const Point<dim> X =
+                    cell->reference_cell()
+                      .template get_default_linear_mapping<dim>()
+                      .transform_unit_to_real_cell(cell, unit_points[i]);
+                  it->second[2] = fe.system_to_component_index(i).first;
+                  it->second[3] = X[0];
+                  it->second[4] = X[1];
+                }
+            }
+        }
+    std::vector<std::array<double, 6>> local;
+    for (const auto &r : rows)
+      local.push_back(r.second);
+    std::vector<std::array<double, 6>> all;
+    for (const auto &part : Utilities::MPI::all_gather(mpi_communicator, local))
+      all.insert(all.end(), part.begin(), part.end());
+    std::sort(all.begin(), all.end(), [](const auto &a, const auto &b) {
+      return std::abs(a[0]) > std::abs(b[0]);
+    });
+    for (const auto &r : all)
+      if (types::global_dof_index(r[5]) == j)
+        pcout << "      jacobian column of the largest residual (component "
+              << int(r[2]) << " at (" << r[3] << ", " << r[4]
+              << "), x_j = " << xj << "): its own row A_jj = " << r[1]
+              << ", FD - A " << r[0] << std::endl;
+    for (std::size_t k = 0; k < std::min<std::size_t>(4, all.size()); ++k)
+      pcout << "        row in component " << int(all[k][2]) << " at ("
+            << all[k][3] << ", " << all[k][4] << "): A " << all[k][1]
+            << ", FD - A " << all[k][0] << std::endl;
+
+    current    = x;
+    system_rhs = rhs;
   }
 
   double

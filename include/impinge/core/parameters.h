@@ -185,11 +185,12 @@ namespace impinge
       double      grad_div        = 0.;     ///< gamma_gd / (mu + rho |v| h) [-]
       double      backflow        = 1.;     ///< beta of the backflow term [-]
       std::string mesh_motion     = "none"; ///< none|prescribed|harmonic
-      /** Mesh stiffness k_f (h_f/h_K)^chi J^-beta of the harmonic extension
-       * (FluidKernels::mesh_stiffness): chi [-] stiffens small cells, beta
-       * [-] compressed ones. */
+      /** Mesh stiffness k_f (h_f/h_K)^chi (J^-beta + J^gamma - 1) of the
+       * harmonic extension (FluidKernels::mesh_stiffness): chi [-] stiffens
+       * small cells, beta [-] compressed ones, gamma [-] stretched ones. */
       double mesh_size_exponent     = 1.;
       double mesh_jacobian_exponent = 0.;
+      double mesh_stretch_exponent  = 0.;
       /** A step whose mesh motion gives det F below this anywhere in the
        * fluid is rejected and retried with half the time step [-]. */
       double         minimum_mesh_jacobian = 0.1;
@@ -258,6 +259,10 @@ namespace impinge
        * acceleration, not minus half of them. */
       bool extrapolate = true;
       bool verbose     = false;
+      /** Compare the Jacobian's action on each update with a finite
+       * difference of the residual, per block: a diagnostic for a Newton
+       * iteration that converges only linearly. */
+      bool check_jacobian = false;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

@@ -348,15 +348,20 @@ namespace impinge
 
     /**
      * Coefficient of the mesh equation (F6) at a point [kg/(m s)]:
-     * k_f (h_f/h_K)^chi J^-beta, with @p size_ratio = h_f/h_K and J the
-     * det F of the mesh motion there. The size factor makes small cells
-     * (next to the interface and at corners) stiffer than the large ones
-     * that can take the deformation. The Jacobian factor stiffens a cell as
-     * it is compressed, so the motion moves on to the cells that are still
-     * well shaped instead of folding the first one (Jacobian-based
-     * stiffening, Stein, Tezduyar and Benson 2003). J is bounded below by
-     * @p j_floor so that the coefficient stays finite at a Newton iterate
-     * that has inverted a cell; the step is then rejected by the mesh check.
+     * k_f (h_f/h_K)^chi (J^-beta + J^gamma - 1), with @p size_ratio = h_f/h_K
+     * and J the det F of the mesh motion there. The size factor makes small
+     * cells (next to the interface and at corners) stiffer than the large
+     * ones that can take the deformation. The factor J^-beta stiffens a cell
+     * as it is compressed, so the motion moves on to the cells that are
+     * still well shaped instead of folding the first one (Jacobian-based
+     * stiffening, Stein, Tezduyar and Benson 2003). With J^-beta alone a
+     * stretched cell softens, and stretches further: in Turek-Hron FSI2 at
+     * level 2 one layer of cells below the raised beam took all the motion
+     * (det F 5) and Newton stalled there. J^gamma - 1 stiffens stretching
+     * too; the factor is 1 with zero slope at J = 1 when gamma = beta.
+     * J is bounded below by @p j_floor so that the coefficient stays finite
+     * at a Newton iterate that has inverted a cell; the step is then
+     * rejected by the mesh check.
      */
     template <typename Number>
     Number
@@ -365,14 +370,18 @@ namespace impinge
                    const double  chi,
                    const Number &J,
                    const double  beta,
+                   const double  gamma   = 0.,
                    const double  j_floor = 1e-2)
     {
       using std::pow;
       const double k = k_f * std::pow(size_ratio, chi);
-      if (beta == 0.)
+      if (beta == 0. && gamma == 0.)
         return Number(k);
       const Number Jc = J < j_floor ? Number(j_floor) : J;
-      return k * pow(Jc, -beta);
+      Number       f  = pow(Jc, -beta);
+      if (gamma != 0.)
+        f += pow(Jc, gamma) - 1.;
+      return k * f;
     }
 
     /** The equilibrium profile of the conservative phase field at signed

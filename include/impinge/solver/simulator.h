@@ -210,6 +210,21 @@ namespace impinge
                  std::vector<double>                     &residuals);
 
     /**
+     * <Newton/Check Jacobian>: compares system_matrix times @p update with a
+     * finite difference of the residual along it, per block, and prints the
+     * ratio and (by @p print_largest) where the difference is largest. An
+     * exact Jacobian gives ratios falling in proportion to the step; a ratio
+     * that stays at a fixed size names the block whose linearisation is
+     * wrong or not smooth there. Leaves current and system_rhs as it found
+     * them.
+     */
+    void
+    check_jacobian(double                                   dt,
+                   const BlockVector                       &update,
+                   const dealii::AffineConstraints<double> &update_constraints,
+                   const std::function<void()>             &print_largest);
+
+    /**
      * The step of <Physics/Coupling> = partitioned (solver/partitioned.cc):
      * Dirichlet-Neumann iterations between the fluid with its mesh and the
      * solid, each a Newton solve of the monolithic Jacobian with the other
