@@ -37,9 +37,16 @@ endforeach()
 # The rising bubble runs Hysing's case to t = 3 (600 steps on 2 ranks, 17-20
 # minutes when it shares the two cores with the rest of the suite): longer
 # than the harness's default limit, and the test that sets the suite's wall
-# time. A high COST makes ctest -j start it first, also on a clean clone that
-# has no cost data yet, so the short tests run beside it instead of after it.
+# time, so it should start first and the short tests run beside it. ctest -j
+# starts the tests that others depend on before the rest, whatever their
+# COST; a test that depends on the bubble (a two-second input check) puts it
+# among them, and its COST puts it first there, also on a clean clone that
+# has no cost data yet.
 if(TEST tests/rising_bubble.mpirun=2.release)
   set_tests_properties(tests/rising_bubble.mpirun=2.release PROPERTIES
     TIMEOUT 2400 COST 100000)
+  if(TEST bad_input/unknown_entry)
+    set_tests_properties(bad_input/unknown_entry PROPERTIES
+      DEPENDS tests/rising_bubble.mpirun=2.release)
+  endif()
 endif()
