@@ -11,11 +11,18 @@ deal_ii_pickup_tests()
 # executable; the harness builds it from within each test, so two variants
 # started together by ctest -j would link it twice at once. Let the MPI
 # variants wait for the serial one.
+# An N-rank test takes N of ctest's -j slots: Open MPI's ranks poll while
+# they wait, so two MPI runs on the same two cores slow each other down far
+# more than they share them (the rising bubble ran 83 steps in its first
+# minute alone, about 8 minutes for its 600; beside the other tests it took
+# 17-20 minutes).
 file(GLOB _mpi_outputs ${CMAKE_CURRENT_SOURCE_DIR}/*.mpirun=*.output)
 foreach(_file ${_mpi_outputs})
   get_filename_component(_output ${_file} NAME)
   string(REGEX REPLACE "\\.mpirun=([0-9]+)\\.output$" "" _name ${_output})
   string(REGEX REPLACE "^.*\\.mpirun=([0-9]+)\\.output$" "\\1" _ranks ${_output})
+  set_tests_properties(tests/${_name}.mpirun=${_ranks}.release PROPERTIES
+    PROCESSORS ${_ranks})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_name}.cc AND
      EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_name}.output)
     set_tests_properties(tests/${_name}.mpirun=${_ranks}.release PROPERTIES
@@ -34,19 +41,9 @@ foreach(_file ${_bad_inputs})
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 
-# The rising bubble runs Hysing's case to t = 3 (600 steps on 2 ranks, 17-20
-# minutes when it shares the two cores with the rest of the suite): longer
-# than the harness's default limit, and the test that sets the suite's wall
-# time, so it should start first and the short tests run beside it. ctest -j
-# starts the tests that others depend on before the rest, whatever their
-# COST; a test that depends on the bubble (a two-second input check) puts it
-# among them, and its COST puts it first there, also on a clean clone that
-# has no cost data yet.
+# The rising bubble runs Hysing's case to t = 3 (600 steps on 2 ranks):
+# longer than the harness's default limit.
 if(TEST tests/rising_bubble.mpirun=2.release)
   set_tests_properties(tests/rising_bubble.mpirun=2.release PROPERTIES
-    TIMEOUT 2400 COST 100000)
-  if(TEST bad_input/unknown_entry)
-    set_tests_properties(bad_input/unknown_entry PROPERTIES
-      DEPENDS tests/rising_bubble.mpirun=2.release)
-  endif()
+    TIMEOUT 2400)
 endif()
