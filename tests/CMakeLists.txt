@@ -13,9 +13,9 @@ deal_ii_pickup_tests()
 # variants wait for the serial one.
 # An N-rank test takes N of ctest's -j slots: Open MPI's ranks poll while
 # they wait, so two MPI runs on the same two cores slow each other down far
-# more than they share them (the rising bubble ran 83 steps in its first
-# minute alone, about 8 minutes for its 600; beside the other tests it took
-# 17-20 minutes).
+# more than they share them: the rising bubble takes 627 s with the two
+# cores to itself and took 1060-1220 s beside the other tests; the whole
+# suite went from 1593 s to 1218 s.
 file(GLOB _mpi_outputs ${CMAKE_CURRENT_SOURCE_DIR}/*.mpirun=*.output)
 foreach(_file ${_mpi_outputs})
   get_filename_component(_output ${_file} NAME)
