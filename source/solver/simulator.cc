@@ -910,24 +910,31 @@ namespace impinge
     BlockVector product(owned_partitioning, mpi_communicator);
     BlockVector x(owned_partitioning, mpi_communicator);
     BlockVector difference(owned_partitioning, mpi_communicator);
-    rhs = system_rhs;
-    x   = current;
+    rhs                             = system_rhs;
+    x                               = current;
+    const IndexSet owned            = product.locally_owned_elements();
+    const auto     drop_constrained = [&](BlockVector &v) {
+      for (const auto &line : update_constraints.get_lines())
+        if (owned.is_element(line.index))
+          v(line.index) = 0.;
+      v.compress(VectorOperation::insert);
+    };
+    // difference = rhs(x + s d) - rhs(x) = -(R(x + s d) - R(x)).
+    const auto rhs_change = [&](const double s, const BlockVector &d) {
+      difference = x;
+      difference.add(s, d);
+      current = difference;
+      assemble(false, dt);
+      difference = system_rhs;
+      difference -= rhs;
+    };
     system_matrix.vmult(product, update);
-    const IndexSet owned = product.locally_owned_elements();
-    for (const auto &line : update_constraints.get_lines())
-      if (owned.is_element(line.index))
-        product(line.index) = 0.;
-    product.compress(VectorOperation::insert);
+    drop_constrained(product);
 
     for (const double e : {1e-2, 1e-4, 1e-6})
       {
-        difference = x;
-        difference.add(e, update);
-        current = difference;
-        assemble(false, dt);
         // -R(x + e dx) + R(x) + e J dx
-        difference = system_rhs;
-        difference -= rhs;
+        rhs_change(e, update);
         difference.add(e, product);
         pcout << "      jacobian check e " << e
               << " |dR - e J dx|/|e J dx| (v, u, p, phi):";
@@ -960,19 +967,11 @@ namespace impinge
       unit(j) = 1.;
     unit.compress(VectorOperation::insert);
     system_matrix.vmult(product, unit);
-    difference = x;
-    difference.add(h, unit);
-    current = difference;
-    assemble(false, dt);
     // dR/dx_j - A e_j, with dR/dx_j = -(rhs(x + h e_j) - rhs(x)) / h.
-    difference = rhs;
-    difference -= system_rhs;
-    difference *= 1. / h;
+    rhs_change(h, unit);
+    difference *= -1. / h;
     difference -= product;
-    for (const auto &line : update_constraints.get_lines())
-      if (owned.is_element(line.index))
-        difference(line.index) = 0.;
-    difference.compress(VectorOperation::insert);
+    drop_constrained(difference);
 
     // Component and support point (reference configuration) of the owned
     // rows with the largest differences.
