@@ -615,7 +615,8 @@ namespace impinge
   {
     current_dt                = dt;
     preconditioner_is_current = false;
-    const double t_new        = current_time + dt;
+    step_failure.clear();
+    const double t_new = current_time + dt;
 
     // Initial guess: the old state, whose first update brings the boundary
     // values of t_new (increment_constraints); or, with BDF2, the linear
@@ -660,8 +661,10 @@ namespace impinge
                      residuals);
     if (!converged)
       {
-        step_failure = "Newton did not converge";
-        current      = old;
+        // newton_solve names a folded mesh itself.
+        if (step_failure.empty())
+          step_failure = "Newton did not converge";
+        current = old;
         return false;
       }
     if (has_fluid && prm.fluid.mesh_motion != "none")
@@ -752,33 +755,17 @@ namespace impinge
     // Where the residual is largest: its component and the support point
     // (reference configuration), to find the term that holds Newton back.
     const auto print_largest = [&]() {
-      const std::vector<Point<dim>>       &unit = fe.get_unit_support_points();
-      std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
-      std::array<double, 4>                largest{{-1., 0., 0., 0.}};
-      for (const auto &cell : dofs.active_cell_iterators())
-        if (cell->is_locally_owned())
-          {
-            cell->get_dof_indices(local_dofs);
-            for (unsigned int i = 0; i < local_dofs.size(); ++i)
-              if (locally_owned.is_element(local_dofs[i]) &&
-                  std::abs(system_rhs(local_dofs[i])) > largest[0])
-                {
-                  const Point<dim> x =
-                    cell->reference_cell()
-                      .template get_default_linear_mapping<dim>()
-                      .transform_unit_to_real_cell(cell, unit[i]);
-                  largest = {{std::abs(system_rhs(local_dofs[i])),
-                              double(fe.system_to_component_index(i).first),
-                              x[0],
-                              x[1]}};
-                }
-          }
-      const auto all = Utilities::MPI::all_gather(mpi_communicator, largest);
-      for (const auto &a : all)
+      std::array<double, 2> largest{{-1., 0.}};
+      for (const auto i : locally_owned)
+        if (std::abs(system_rhs(i)) > largest[0])
+          largest = {{std::abs(system_rhs(i)), double(i)}};
+      for (const auto &a :
+           Utilities::MPI::all_gather(mpi_communicator, largest))
         if (a[0] > largest[0])
           largest = a;
-      pcout << " largest " << largest[0] << " in component " << int(largest[1])
-            << " at (" << largest[2] << ", " << largest[3] << ')';
+      const auto where = dof_locations({types::global_dof_index(largest[1])});
+      pcout << " largest " << largest[0] << " in component " << int(where[0][0])
+            << " at (" << where[0][1] << ", " << where[0][2] << ')';
       if (has_fluid && prm.fluid.mesh_motion != "none")
         pcout << " min det F " << min_mesh_jacobian();
     };
@@ -846,10 +833,16 @@ namespace impinge
         // step, which is then retried with a smaller time step.
         if (exhausted && watch_mesh && min_mesh_jacobian() <= 0.)
           {
+            std::ostringstream message;
+            message << "no step length along Newton update "
+                    << newton_iterations
+                    << " keeps det F > 0 in the fluid (min det F "
+                    << min_mesh_jacobian() << " after "
+                    << np.max_line_search_steps << " halvings)";
+            step_failure = message.str();
             if (np.verbose)
-              pcout << "    newton " << newton_iterations
-                    << ": no line-search step keeps det F > 0 (min det F "
-                    << min_mesh_jacobian() << "); the step fails" << std::endl;
+              pcout << "    newton " << newton_iterations << ": "
+                    << step_failure << "; the step fails" << std::endl;
             residual = trial_residual;
             residuals.push_back(residual);
             return false;
@@ -973,9 +966,9 @@ namespace impinge
     difference -= product;
     drop_constrained(difference);
 
-    // Component and support point (reference configuration) of the owned
-    // rows with the largest differences.
-    std::map<types::global_dof_index, std::array<double, 6>> rows;
+    // The owned rows with the largest differences, gathered over the ranks:
+    // (FD - A, A, DoF), largest first, and where they are.
+    std::vector<std::array<double, 3>> local;
     {
       std::vector<std::pair<double, types::global_dof_index>> sorted;
       for (const auto i : owned)
@@ -988,58 +981,75 @@ namespace impinge
                           return a.first > b.first;
                         });
       for (std::size_t k = 0; k < n; ++k)
-        rows[sorted[k].second] = {{difference(sorted[k].second),
-                                   product(sorted[k].second),
-                                   -1.,
-                                   0.,
-                                   0.,
-                                   double(sorted[k].second)}};
+        if (sorted[k].second != j)
+          local.push_back({{difference(sorted[k].second),
+                            product(sorted[k].second),
+                            double(sorted[k].second)}});
       if (owned.is_element(j))
-        rows[j] = {{difference(j), product(j), -1., 0., 0., double(j)}};
+        local.push_back({{difference(j), product(j), double(j)}});
     }
-    const std::vector<Point<dim>> &unit_points = fe.get_unit_support_points();
-    std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
-    for (const auto &cell : dofs.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          cell->get_dof_indices(local_dofs);
-          for (unsigned int i = 0; i < local_dofs.size(); ++i)
-            {
-              const auto it = rows.find(local_dofs[i]);
-              if (it != rows.end() && it->second[2] < 0.)
-                {
-                  const Point<dim> X =
-                    cell->reference_cell()
-                      .template get_default_linear_mapping<dim>()
-                      .transform_unit_to_real_cell(cell, unit_points[i]);
-                  it->second[2] = fe.system_to_component_index(i).first;
-                  it->second[3] = X[0];
-                  it->second[4] = X[1];
-                }
-            }
-        }
-    std::vector<std::array<double, 6>> local;
-    for (const auto &r : rows)
-      local.push_back(r.second);
-    std::vector<std::array<double, 6>> all;
+    std::vector<std::array<double, 3>> all;
     for (const auto &part : Utilities::MPI::all_gather(mpi_communicator, local))
       all.insert(all.end(), part.begin(), part.end());
     std::sort(all.begin(), all.end(), [](const auto &a, const auto &b) {
       return std::abs(a[0]) > std::abs(b[0]);
     });
+    std::vector<types::global_dof_index> listed;
     for (const auto &r : all)
-      if (types::global_dof_index(r[5]) == j)
+      listed.push_back(types::global_dof_index(r[2]));
+    const auto where = dof_locations(listed);
+    for (std::size_t k = 0; k < all.size(); ++k)
+      if (listed[k] == j)
         pcout << "      jacobian column of the largest residual (component "
-              << int(r[2]) << " at (" << r[3] << ", " << r[4]
-              << "), x_j = " << xj << "): its own row A_jj = " << r[1]
-              << ", FD - A " << r[0] << std::endl;
+              << int(where[k][0]) << " at (" << where[k][1] << ", "
+              << where[k][2] << "), x_j = " << xj
+              << "): its own row A_jj = " << all[k][1] << ", FD - A "
+              << all[k][0] << std::endl;
     for (std::size_t k = 0; k < std::min<std::size_t>(4, all.size()); ++k)
-      pcout << "        row in component " << int(all[k][2]) << " at ("
-            << all[k][3] << ", " << all[k][4] << "): A " << all[k][1]
+      pcout << "        row in component " << int(where[k][0]) << " at ("
+            << where[k][1] << ", " << where[k][2] << "): A " << all[k][1]
             << ", FD - A " << all[k][0] << std::endl;
 
     current    = x;
     system_rhs = rhs;
+  }
+
+  std::vector<std::array<double, 3>>
+  Simulator::dof_locations(
+    const std::vector<types::global_dof_index> &wanted) const
+  {
+    const std::vector<Point<dim>>       &unit = fe.get_unit_support_points();
+    std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
+    // Entry k: (component, x, y) of wanted[k] on the rank that owns it, and
+    // zeros elsewhere, so that a sum over the ranks gives every entry.
+    std::vector<double> located(3 * wanted.size(), 0.);
+    std::vector<bool>   done(wanted.size(), false);
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(local_dofs);
+          for (unsigned int i = 0; i < local_dofs.size(); ++i)
+            for (std::size_t k = 0; k < wanted.size(); ++k)
+              if (!done[k] && local_dofs[i] == wanted[k] &&
+                  locally_owned.is_element(wanted[k]))
+                {
+                  const Point<dim> X =
+                    cell->reference_cell()
+                      .template get_default_linear_mapping<dim>()
+                      .transform_unit_to_real_cell(cell, unit[i]);
+                  located[3 * k]     = fe.system_to_component_index(i).first;
+                  located[3 * k + 1] = X[0];
+                  located[3 * k + 2] = X[1];
+                  done[k]            = true;
+                }
+        }
+    Utilities::MPI::sum(ArrayView<const double>(located.data(), located.size()),
+                        mpi_communicator,
+                        ArrayView<double>(located.data(), located.size()));
+    std::vector<std::array<double, 3>> result(wanted.size());
+    for (std::size_t k = 0; k < wanted.size(); ++k)
+      result[k] = {{located[3 * k], located[3 * k + 1], located[3 * k + 2]}};
+    return result;
   }
 
   double

@@ -225,6 +225,16 @@ namespace impinge
                    const std::function<void()>             &print_largest);
 
     /**
+     * Component and support point (reference configuration) of each DoF in
+     * @p wanted, as (component, x, y), the same on every rank: for the
+     * diagnostics that name where a residual or a difference is largest.
+     * Collective.
+     */
+    std::vector<std::array<double, 3>>
+    dof_locations(
+      const std::vector<dealii::types::global_dof_index> &wanted) const;
+
+    /**
      * The step of <Physics/Coupling> = partitioned (solver/partitioned.cc):
      * Dirichlet-Neumann iterations between the fluid with its mesh and the
      * solid, each a Newton solve of the monolithic Jacobian with the other
