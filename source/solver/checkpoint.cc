@@ -529,17 +529,8 @@ namespace impinge
       mismatch("a mesh with",
                std::to_string(c.n_dofs) + " DoFs",
                std::to_string(source_dofs.n_dofs()));
-    const IndexSet source_owned = source_dofs.locally_owned_dofs();
-    IndexSet       source_relevant;
-    DoFTools::extract_locally_relevant_dofs(source_dofs, source_relevant);
-    std::vector<IndexSet>   owned_blocks, relevant_blocks;
-    types::global_dof_index offset = 0;
-    for (const auto n : DoFTools::count_dofs_per_fe_block(source_dofs))
-      {
-        owned_blocks.push_back(source_owned.get_view(offset, offset + n));
-        relevant_blocks.push_back(source_relevant.get_view(offset, offset + n));
-        offset += n;
-      }
+    std::vector<IndexSet> owned_blocks, relevant_blocks;
+    block_index_sets(source_dofs, owned_blocks, relevant_blocks);
     std::vector<BlockVector> levels(c.has_older ? 2 : 1,
                                     BlockVector(owned_blocks,
                                                 mpi_communicator));

@@ -128,27 +128,33 @@ namespace impinge
   }
 
   void
+  block_index_sets(const DoFHandler<dim> &dofs,
+                   std::vector<IndexSet> &owned,
+                   std::vector<IndexSet> &relevant)
+  {
+    const IndexSet all_owned = dofs.locally_owned_dofs();
+    IndexSet       all_relevant;
+    DoFTools::extract_locally_relevant_dofs(dofs, all_relevant);
+    owned.clear();
+    relevant.clear();
+    types::global_dof_index offset = 0;
+    for (const auto n : DoFTools::count_dofs_per_fe_block(dofs))
+      {
+        owned.push_back(all_owned.get_view(offset, offset + n));
+        relevant.push_back(all_relevant.get_view(offset, offset + n));
+        offset += n;
+      }
+  }
+
+  void
   Simulator::setup_dofs()
   {
     dofs.distribute_dofs(fe);
     // The four base elements of the FESystem are its blocks v, u, p, phi.
     DoFRenumbering::block_wise(dofs);
-    const std::vector<types::global_dof_index> dofs_per_block =
-      DoFTools::count_dofs_per_fe_block(dofs);
     locally_owned = dofs.locally_owned_dofs();
     DoFTools::extract_locally_relevant_dofs(dofs, locally_relevant);
-
-    owned_partitioning.clear();
-    relevant_partitioning.clear();
-    types::global_dof_index offset = 0;
-    for (const auto n : dofs_per_block)
-      {
-        owned_partitioning.push_back(
-          locally_owned.get_view(offset, offset + n));
-        relevant_partitioning.push_back(
-          locally_relevant.get_view(offset, offset + n));
-        offset += n;
-      }
+    block_index_sets(dofs, owned_partitioning, relevant_partitioning);
 
     // DoFs of solid cells and DoFs on the fluid side of fluid-solid faces:
     // on the interface their displacement rows belong to the solid's

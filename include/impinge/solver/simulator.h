@@ -58,6 +58,17 @@ namespace impinge
   };
 
   /**
+   * The owned and the locally relevant DoFs of @p dofs (block-ordered, one
+   * block per base element) split into the blocks of the v, u, p, phi
+   * vectors, for the run's own mesh and for the mesh a checkpoint was
+   * written on.
+   */
+  void
+  block_index_sets(const dealii::DoFHandler<dim> &dofs,
+                   std::vector<dealii::IndexSet> &owned,
+                   std::vector<dealii::IndexSet> &relevant);
+
+  /**
    * The time loop, the Newton solver and the data of one run: one
    * p4est-distributed mesh of the whole domain, one FESystem (v, u, p, phi)
    * with block-ordered DoFs, Trilinos block matrices and vectors. Assembly
