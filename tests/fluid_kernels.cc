@@ -167,6 +167,31 @@ main(int argc, char **argv)
       << (std::abs(nodal_normal(g / 7., 1e-3).norm() - 1.) < 1e-6 ? "yes" :
                                                                     "NO")
       << std::endl;
+    // The distance of a plane interface, d = e . x + c with |e| = 1, is
+    // extrapolated exactly from any node, whatever the length of the
+    // gradient given there; along the interface it does not change.
+    {
+      const Tensor<1, dim> e({0.6, -0.8}), xi({0.3, 0.7}), xj({-0.2, 0.1});
+      const double         c = 0.05;
+      const double         de =
+        extrapolated_distance(e * xj + c, 3. * e, xi, xj) - (e * xi + c);
+      const Tensor<1, dim> t({0.8, 0.6});
+      out << "distance extrapolated along the normal: exact for a plane: "
+          << (std::abs(de) < 1e-14 ? "yes" : "NO") << ", constant along it: "
+          << (std::abs(extrapolated_distance(0.1, e, xj + 0.3 * t, xj) - 0.1) <
+                  1e-14 ?
+                "yes" :
+                "NO")
+          << ", tail weight 0 below tau, 1 from 10 tau, log in between, "
+             "symmetric: "
+          << (tail_weight(1e-3, 1e-3) == 0. && tail_weight(0.02, 1e-3) == 1. &&
+                  std::abs(tail_weight(std::sqrt(10.) * 1e-4, 1e-4) - 0.5) <
+                    1e-14 &&
+                  tail_weight(0.25, 0.1) == tail_weight(0.75, 0.1) ?
+                "yes" :
+                "NO")
+          << std::endl;
+    }
   }
   {
     // Wall y = 0 below the fluid (outward normal -e_y): pressure p pushes

@@ -58,7 +58,7 @@ namespace
       << "  set Surface force = curvature\n"
       << "  set Density-scaled surface force = true\n"
       << "  set Mesh motion = harmonic\n  set Phase field limiter = true\n"
-      << "  set Mobility = 1e-3\nend\n"
+      << "  set Mobility = 1e-3\n  set Curvature tail threshold = 1e-3\nend\n"
       << "subsection Time stepping\n  set Scheme = theta\n  set Theta = 1\n"
       << "  set Time step = " << dt << "\n  set CFL number = 0\n"
       << "  set End time = " << end_time << "\nend\n"

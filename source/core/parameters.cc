@@ -1171,6 +1171,16 @@ namespace impinge
         "Its mean over the profile is 1, so the pressure jump is kept and "
         "the force stays balanced by the pressure; in the gas side of the "
         "band it is smaller by 2 rho_g / (rho_l + rho_g).");
+      prm.declare_entry(
+        "Curvature tail threshold",
+        "0",
+        Patterns::Double(0., 0.5),
+        "Curvature form only: at nodes where phi < tau or phi > 1 - tau the "
+        "distance from which the normal and the curvature are recovered is "
+        "extrapolated from the band along its normal, instead of being the "
+        "profile distance epsilon ln(phi / (1 - phi)) of their phi [-]. In "
+        "the tails phi is set by numerical diffusion and transport, not by "
+        "the profile. 0: the profile distance everywhere.");
       prm.declare_entry("Interface thickness",
                         "0",
                         Patterns::Double(0.),
@@ -1285,6 +1295,7 @@ namespace impinge
       curvature_surface_force = prm.get("Surface force") == "curvature";
       density_scaled_surface_force =
         prm.get_bool("Density-scaled surface force");
+      curvature_tail_threshold   = prm.get_double("Curvature tail threshold");
       interface_thickness        = prm.get_double("Interface thickness");
       interface_thickness_factor = prm.get_double("Interface thickness factor");
       mobility                   = prm.get_double("Mobility");

@@ -530,7 +530,15 @@ namespace impinge
                std::to_string(c.n_dofs) + " DoFs",
                std::to_string(source_dofs.n_dofs()));
     std::vector<IndexSet> owned_blocks, relevant_blocks;
-    block_index_sets(source_dofs, owned_blocks, relevant_blocks);
+    {
+      IndexSet source_relevant;
+      DoFTools::extract_locally_relevant_dofs(source_dofs, source_relevant);
+      block_index_sets(source_dofs,
+                       source_dofs.locally_owned_dofs(),
+                       source_relevant,
+                       owned_blocks,
+                       relevant_blocks);
+    }
     std::vector<BlockVector> levels(c.has_older ? 2 : 1,
                                     BlockVector(owned_blocks,
                                                 mpi_communicator));

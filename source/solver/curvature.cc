@@ -67,6 +67,10 @@ namespace impinge
         }
     };
 
+    const bool        extend = prm.fluid.curvature_tail_threshold > 0.;
+    const BlockVector tail_distance =
+      extend ? interface_distance() : BlockVector();
+
     // Pass 1: lumped projection of grad_x d, and the lumped mass.
     BlockVector                  mass(owned_partitioning, mpi_communicator);
     std::array<BlockVector, dim> gradient;
@@ -143,8 +147,10 @@ namespace impinge
           // the band, so its nodal gradient is accurate where that of the
           // steep phi is not.
           for (const auto i : phi_local)
-            distance[i] = FluidKernels::profile_distance(old(local_dofs[i]),
-                                                         interface_thickness);
+            distance[i] = extend ?
+                            tail_distance(local_dofs[i]) :
+                            FluidKernels::profile_distance(old(local_dofs[i]),
+                                                           interface_thickness);
           for (unsigned int q = 0; q < quadrature.size(); ++q)
             {
               grad_phi[q] = 0.;
@@ -255,5 +261,265 @@ namespace impinge
     projected.compress(VectorOperation::insert);
     newton_constraints.distribute(projected);
     curvature = projected;
+  }
+
+
+  Simulator::BlockVector
+  Simulator::interface_distance() const
+  {
+    const auto         cs  = prm.geometry.coordinate_system;
+    const double       tau = prm.fluid.curvature_tail_threshold;
+    const double       eps = interface_thickness;
+    const unsigned int b   = Layout::phase_field_block;
+    // The bound of the profile distance (phi clipped at 1e-6): beyond it a
+    // node takes the bound and passes nothing on.
+    const double bound = FluidKernels::profile_distance(1. - 1e-6, eps);
+
+    // The nodes of the phase field in a cell, and their reference points.
+    const unsigned int base =
+      fe.component_to_base_index(Layout::phase_field).first;
+    const Quadrature<dim> nodes(
+      fe.base_element(base).get_unit_support_points());
+    FEValues<dim>             fev(mapping,
+                      fe,
+                      nodes,
+                      update_values | update_gradients |
+                        update_quadrature_points);
+    const unsigned int        n = fe.n_dofs_per_cell();
+    std::vector<unsigned int> phi_local, node_of;
+    for (unsigned int i = 0; i < n; ++i)
+      if (fe.system_to_component_index(i).first == Layout::phase_field)
+        {
+          phi_local.push_back(i);
+          node_of.push_back(fe.system_to_base_index(i).second);
+        }
+    const FEValuesExtractors::Vector     displacement(Layout::displacement);
+    std::vector<Tensor<1, dim>>          u(nodes.size());
+    std::vector<Tensor<2, dim>>          grad_u(nodes.size());
+    std::vector<Tensor<1, dim>>          x(nodes.size());
+    std::vector<Tensor<2, 3>>            Finv(nodes.size());
+    std::vector<types::global_dof_index> local_dofs(n);
+    const auto evaluate_nodes = [&](const auto &cell) {
+      fev.reinit(cell);
+      fev[displacement].get_function_values(old, u);
+      fev[displacement].get_function_gradients(old, grad_u);
+      for (unsigned int k = 0; k < nodes.size(); ++k)
+        {
+          const Point<dim> &X = fev.quadrature_point(k);
+          x[k]                = X + u[k];
+          Finv[k]             = FluidKernels::inverse_deformation_gradient(
+            SolidKernels::deformation_gradient(
+              SolidKernels::lifted_gradient(grad_u[k], u[k][0], X[0], cs)));
+        }
+    };
+
+    // d at the nodes; done: 1 once d is final; weight: how strongly a
+    // node passes its d on (0: not at all), with its unit normal G.
+    BlockVector                  d(owned_partitioning, mpi_communicator);
+    BlockVector                  done(d), weight(d);
+    std::array<BlockVector, dim> G;
+    for (auto &g : G)
+      g.reinit(d);
+    for (const auto i : owned_partitioning[b])
+      {
+        const double phi = old.block(b)(i);
+        d.block(b)(i)    = FluidKernels::profile_distance(phi, eps);
+        // The band keeps the profile distance; it passes it on with the
+        // weight of its cells below.
+        done.block(b)(i)   = FluidKernels::tail_weight(phi, tau / 10.) == 1.;
+        weight.block(b)(i) = FluidKernels::tail_weight(phi, tau);
+      }
+    BlockVector d_ghosted(owned_partitioning,
+                          relevant_partitioning,
+                          mpi_communicator);
+    BlockVector done_ghosted(d_ghosted), weight_ghosted(d_ghosted);
+    std::array<BlockVector, dim> G_ghosted;
+    for (auto &g : G_ghosted)
+      g.reinit(d_ghosted);
+    const auto update_ghosts = [&]() {
+      d.compress(VectorOperation::insert);
+      done.compress(VectorOperation::insert);
+      weight.compress(VectorOperation::insert);
+      d_ghosted      = d;
+      done_ghosted   = done;
+      weight_ghosted = weight;
+      for (unsigned int c = 0; c < dim; ++c)
+        {
+          G[c].compress(VectorOperation::insert);
+          G_ghosted[c] = G[c];
+        }
+    };
+    update_ghosts();
+    const BlockVector &dg = d_ghosted, &doneg = done_ghosted,
+                      &wg                  = weight_ghosted;
+    const std::array<BlockVector, dim> &Gg = G_ghosted;
+
+    // Sums over the cells at each node, added across the ranks.
+    AffineConstraints<double> no_constraints;
+    no_constraints.close();
+    BlockVector                     count(owned_partitioning, mpi_communicator);
+    BlockVector                     sum(count), sum_weight(count);
+    std::array<BlockVector, dim>    sum_G;
+    Vector<double>                  cell_count(n), cell_sum(n), cell_weight(n);
+    std::array<Vector<double>, dim> cell_G;
+    for (auto &g : sum_G)
+      g.reinit(count);
+    for (auto &g : cell_G)
+      g.reinit(n);
+    const auto clear_sums = [&](const bool cells_only) {
+      if (!cells_only)
+        {
+          count      = 0.;
+          sum        = 0.;
+          sum_weight = 0.;
+          for (auto &g : sum_G)
+            g = 0.;
+        }
+      cell_count  = 0.;
+      cell_sum    = 0.;
+      cell_weight = 0.;
+      for (auto &g : cell_G)
+        g = 0.;
+    };
+    const auto add_cell_sums = [&]() {
+      no_constraints.distribute_local_to_global(cell_count, local_dofs, count);
+      no_constraints.distribute_local_to_global(cell_sum, local_dofs, sum);
+      no_constraints.distribute_local_to_global(cell_weight,
+                                                local_dofs,
+                                                sum_weight);
+      for (unsigned int c = 0; c < dim; ++c)
+        no_constraints.distribute_local_to_global(cell_G[c],
+                                                  local_dofs,
+                                                  sum_G[c]);
+    };
+    const auto compress_sums = [&]() {
+      count.compress(VectorOperation::add);
+      sum.compress(VectorOperation::add);
+      sum_weight.compress(VectorOperation::add);
+      for (auto &g : sum_G)
+        g.compress(VectorOperation::add);
+    };
+
+    // The band's normal: the spatial gradient of d at the nodes of each
+    // cell, weighted with the smallest weight of the cell's nodes, so that
+    // a cell enters as its last node comes into the band, without a jump.
+    clear_sums(false);
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->is_locally_owned() && !Geometry::is_solid(cell))
+        {
+          cell->get_dof_indices(local_dofs);
+          double w = 1.;
+          for (const auto i : phi_local)
+            w = std::min(w, static_cast<double>(wg(local_dofs[i])));
+          if (w == 0.)
+            continue;
+          evaluate_nodes(cell);
+          clear_sums(true);
+          for (unsigned int a = 0; a < phi_local.size(); ++a)
+            {
+              const unsigned int k = node_of[a];
+              Tensor<1, dim>     grad_d;
+              for (const auto j : phi_local)
+                grad_d += dg(local_dofs[j]) * fev.shape_grad(j, k);
+              const Tensor<1, dim> g =
+                FluidKernels::spatial_gradient(Finv[k], grad_d);
+              cell_weight[phi_local[a]] = w;
+              for (unsigned int c = 0; c < dim; ++c)
+                cell_G[c][phi_local[a]] = w * g[c];
+            }
+          add_cell_sums();
+        }
+    compress_sums();
+    for (const auto i : owned_partitioning[b])
+      {
+        Tensor<1, dim> g;
+        for (unsigned int c = 0; c < dim; ++c)
+          g[c] = sum_G[c].block(b)(i);
+        const double w = sum_weight.block(b)(i);
+        weight.block(b)(i) =
+          g.norm() > 0. ? std::min(static_cast<double>(weight.block(b)(i)), w) :
+                          0.;
+        for (unsigned int c = 0; c < dim; ++c)
+          G[c].block(b)(i) = g.norm() > 0. ? g[c] / g.norm() : 0.;
+      }
+    update_ghosts();
+
+    // Layer by layer into the tails: a node that is not done takes the
+    // weighted mean of the distances extrapolated from the nodes of its
+    // cells that pass theirs on, blended with its own profile distance by
+    // tail_weight(phi, tau / 10) (1 at phi (1 - phi) >= tau, 0 below tau /
+    // 10), and passes the result on with the mean weight and normal of its
+    // sources.
+    for (unsigned int layer = 0; layer < 100; ++layer)
+      {
+        clear_sums(false);
+        for (const auto &cell : dofs.active_cell_iterators())
+          if (cell->is_locally_owned() && !Geometry::is_solid(cell))
+            {
+              cell->get_dof_indices(local_dofs);
+              bool open = false, source = false;
+              for (const auto i : phi_local)
+                {
+                  open   = open || doneg(local_dofs[i]) == 0.;
+                  source = source || wg(local_dofs[i]) > 0.;
+                }
+              if (!open || !source)
+                continue;
+              evaluate_nodes(cell);
+              clear_sums(true);
+              for (unsigned int a = 0; a < phi_local.size(); ++a)
+                if (doneg(local_dofs[phi_local[a]]) == 0.)
+                  for (unsigned int s = 0; s < phi_local.size(); ++s)
+                    {
+                      const auto   j = local_dofs[phi_local[s]];
+                      const double w = wg(j);
+                      if (w == 0.)
+                        continue;
+                      Tensor<1, dim> g;
+                      for (unsigned int c = 0; c < dim; ++c)
+                        g[c] = Gg[c](j);
+                      cell_count[phi_local[a]] += 1.;
+                      cell_weight[phi_local[a]] += w;
+                      cell_sum[phi_local[a]] +=
+                        w * FluidKernels::extrapolated_distance(dg(j),
+                                                                g,
+                                                                x[node_of[a]],
+                                                                x[node_of[s]]);
+                      for (unsigned int c = 0; c < dim; ++c)
+                        cell_G[c][phi_local[a]] += w * g[c];
+                    }
+              add_cell_sums();
+            }
+        compress_sums();
+        unsigned int reached = 0;
+        for (const auto i : owned_partitioning[b])
+          if (sum_weight.block(b)(i) > 0. && done.block(b)(i) == 0.)
+            {
+              ++reached;
+              const double phi   = old.block(b)(i);
+              const double blend = FluidKernels::tail_weight(phi, tau / 10.);
+              const double value =
+                blend * d.block(b)(i) +
+                (1. - blend) * sum.block(b)(i) / sum_weight.block(b)(i);
+              d.block(b)(i)    = std::min(std::max(value, -bound), bound);
+              done.block(b)(i) = 1.;
+              Tensor<1, dim> g;
+              for (unsigned int c = 0; c < dim; ++c)
+                g[c] = sum_G[c].block(b)(i);
+              const bool passes = std::abs(value) < bound && g.norm() > 0.;
+              weight.block(b)(i) =
+                passes ? sum_weight.block(b)(i) / count.block(b)(i) : 0.;
+              for (unsigned int c = 0; c < dim; ++c)
+                G[c].block(b)(i) = passes ? g[c] / g.norm() : 0.;
+            }
+        update_ghosts();
+        if (Utilities::MPI::sum(reached, mpi_communicator) == 0)
+          break;
+      }
+
+    // Hanging nodes take the values of their parents.
+    newton_constraints.distribute(d);
+    d_ghosted = d;
+    return d_ghosted;
   }
 } // namespace impinge

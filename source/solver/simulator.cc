@@ -129,12 +129,11 @@ namespace impinge
 
   void
   block_index_sets(const DoFHandler<dim> &dofs,
+                   const IndexSet        &all_owned,
+                   const IndexSet        &all_relevant,
                    std::vector<IndexSet> &owned,
                    std::vector<IndexSet> &relevant)
   {
-    const IndexSet all_owned = dofs.locally_owned_dofs();
-    IndexSet       all_relevant;
-    DoFTools::extract_locally_relevant_dofs(dofs, all_relevant);
     owned.clear();
     relevant.clear();
     types::global_dof_index offset = 0;
@@ -154,7 +153,11 @@ namespace impinge
     DoFRenumbering::block_wise(dofs);
     locally_owned = dofs.locally_owned_dofs();
     DoFTools::extract_locally_relevant_dofs(dofs, locally_relevant);
-    block_index_sets(dofs, owned_partitioning, relevant_partitioning);
+    block_index_sets(dofs,
+                     locally_owned,
+                     locally_relevant,
+                     owned_partitioning,
+                     relevant_partitioning);
 
     // DoFs of solid cells and DoFs on the fluid side of fluid-solid faces:
     // on the interface their displacement rows belong to the solid's

@@ -165,6 +165,10 @@ namespace impinge
        * 2 rho_g / (rho_l + rho_g), where the light phase would be
        * accelerated most by the curvature error. */
       bool density_scaled_surface_force = false;
+      /** Curvature form only: nodes with phi < tau or phi > 1 - tau take,
+       * instead of the profile distance of their phi, the distance
+       * extrapolated from the band along its normal (0: off) [-]. */
+      double curvature_tail_threshold = 0.;
       /** The curvature form is in use: chosen, and a surface tension to
        * act. */
       bool

@@ -218,6 +218,38 @@ namespace impinge
     }
 
     /**
+     * How far phi is inside the band, on a log scale: 0 where p = min(phi,
+     * 1 - phi) <= tau, 1 where p >= 10 tau, log10(p / tau) between [-].
+     * The recovery of the normal weights the band's nodes with it, so that
+     * a node entering or leaving the band changes the curvature
+     * continuously.
+     */
+    inline double
+    tail_weight(const double phi, const double tau)
+    {
+      const double p = std::min(phi, 1. - phi);
+      return p <= tau ? 0. : std::min(std::log10(p / tau), 1.);
+    }
+
+    /**
+     * The distance at a node x_i of the tail of the profile, extrapolated
+     * from a node x_j of the band along its unit normal: d_j + G_j . (x_i -
+     * x_j) / |G_j| [m], exact for a plane interface. In the tails phi is set
+     * by numerical diffusion and transport rather than by the profile, so
+     * that the profile distance there carries no geometry; a tail node
+     * whose phi runs to 0 is a dip of several epsilon in it, and a large
+     * curvature in the recovery.
+     */
+    inline double
+    extrapolated_distance(const double          d_j,
+                          const Tensor<1, dim> &G_j,
+                          const Tensor<1, dim> &x_i,
+                          const Tensor<1, dim> &x_j)
+    {
+      return d_j + G_j * (x_i - x_j) / G_j.norm();
+    }
+
+    /**
      * The part of @p G tangent to the walls at a node, given the sum
      * W = sum nu (x) nu of the unit normals of its wall faces (W_xx, W_xy,
      * W_yy): the component along each eigenvector of W whose eigenvalue is

@@ -59,12 +59,14 @@ namespace impinge
 
   /**
    * The owned and the locally relevant DoFs of @p dofs (block-ordered, one
-   * block per base element) split into the blocks of the v, u, p, phi
-   * vectors, for the run's own mesh and for the mesh a checkpoint was
-   * written on.
+   * block per base element), @p all_owned and @p all_relevant, split into
+   * the blocks of the v, u, p, phi vectors, for the run's own mesh and for
+   * the mesh a checkpoint was written on.
    */
   void
   block_index_sets(const dealii::DoFHandler<dim> &dofs,
+                   const dealii::IndexSet        &all_owned,
+                   const dealii::IndexSet        &all_relevant,
                    std::vector<dealii::IndexSet> &owned,
                    std::vector<dealii::IndexSet> &relevant);
 
@@ -283,6 +285,20 @@ namespace impinge
      */
     void
     compute_curvature();
+
+    /**
+     * The distance d from which compute_curvature() recovers the normal, at
+     * the phase-field nodes (ghosted): the profile distance epsilon
+     * ln(phi/(1 - phi)) in the band tau <= phi <= 1 - tau, tau = <Fluid/
+     * Curvature tail threshold>, and in the tails the distance
+     * extrapolated from the band along its normal, node layer by node
+     * layer (FluidKernels::extrapolated_distance). The band's normal is
+     * the gradient of d over the cells whose nodes are all in the band, so
+     * that no tail value enters it. The curvature then depends on phi in
+     * the band only, which the regularisation holds at the profile.
+     */
+    BlockVector
+    interface_distance() const;
 
     // --- assembly (assembly.cc)
     /** Assemble -R(x) into system_rhs and, if requested, J = dR/dx into
