@@ -146,6 +146,13 @@ namespace impinge
     {
       return prm;
     }
+    /** kappa_h [1/m] of the curvature form, in the phase-field block: that
+     * of the last step's start (ghosted). */
+    const BlockVector &
+    interface_curvature() const
+    {
+      return curvature;
+    }
     /** @} */
 
     /**
