@@ -299,17 +299,22 @@ namespace impinge
     std::vector<Tensor<1, dim>>          x(nodes.size());
     std::vector<Tensor<2, 3>>            Finv(nodes.size());
     std::vector<types::global_dof_index> local_dofs(n);
-    const auto evaluate_nodes = [&](const auto &cell) {
+    // The nodes' spatial positions x (the layer sweeps) or the inverse
+    // deformation gradient there (the band's normal), of u_n.
+    const auto evaluate_nodes = [&](const auto &cell, const bool inverse) {
       fev.reinit(cell);
       fev[displacement].get_function_values(old, u);
-      fev[displacement].get_function_gradients(old, grad_u);
+      if (inverse)
+        fev[displacement].get_function_gradients(old, grad_u);
       for (unsigned int k = 0; k < nodes.size(); ++k)
         {
           const Point<dim> &X = fev.quadrature_point(k);
-          x[k]                = X + u[k];
-          Finv[k]             = FluidKernels::inverse_deformation_gradient(
-            SolidKernels::deformation_gradient(
-              SolidKernels::lifted_gradient(grad_u[k], u[k][0], X[0], cs)));
+          if (!inverse)
+            x[k] = X + u[k];
+          else
+            Finv[k] = FluidKernels::inverse_deformation_gradient(
+              SolidKernels::deformation_gradient(
+                SolidKernels::lifted_gradient(grad_u[k], u[k][0], X[0], cs)));
         }
     };
 
@@ -413,7 +418,7 @@ namespace impinge
             w = std::min(w, static_cast<double>(wg(local_dofs[i])));
           if (w == 0.)
             continue;
-          evaluate_nodes(cell);
+          evaluate_nodes(cell, true);
           clear_sums(true);
           for (unsigned int a = 0; a < phi_local.size(); ++a)
             {
@@ -465,7 +470,7 @@ namespace impinge
                 }
               if (!open || !source)
                 continue;
-              evaluate_nodes(cell);
+              evaluate_nodes(cell, false);
               clear_sums(true);
               for (unsigned int a = 0; a < phi_local.size(); ++a)
                 if (doneg(local_dofs[phi_local[a]]) == 0.)
