@@ -165,9 +165,10 @@ namespace impinge
        * 2 rho_g / (rho_l + rho_g), where the light phase would be
        * accelerated most by the curvature error. */
       bool density_scaled_surface_force = false;
-      /** Curvature form only: nodes with phi < tau or phi > 1 - tau take,
+      /** Curvature form only: nodes with min(phi, 1 - phi) < tau / 10 take,
        * instead of the profile distance of their phi, the distance
-       * extrapolated from the band along its normal (0: off) [-]. */
+       * extrapolated from the band along its normal, nodes below tau a
+       * log-linear blend of the two (0: off) [-]. */
       double curvature_tail_threshold = 0.;
       /** The curvature form is in use: chosen, and a surface tension to
        * act. */
