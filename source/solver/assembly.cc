@@ -112,6 +112,10 @@ namespace impinge
       Tensor<3, dim, Number> hessian_v, hessian_u;
     };
 
+    /** Values and displacement gradient at point @p q from the local DoF
+     * values @p x. With statically sized AD numbers, @p x must be the
+     * cell's independent variables (x[j] has the derivative e_j, as the
+     * Jacobian seeds them): see add_independent(). */
     template <typename Number>
     PointFields<Number>
     evaluate(const FEValuesBase<dim>         &fev,
@@ -125,24 +129,28 @@ namespace impinge
           const unsigned int c = component[j];
           const double       N = fev.shape_value(j, q);
           if (c < Layout::displacement)
-            f.v[c - Layout::velocity] += x[j] * N;
+            add_independent(f.v[c - Layout::velocity], x[j], j, N);
           else if (c < Layout::pressure)
             {
-              f.u[c - Layout::displacement] += x[j] * N;
+              add_independent(f.u[c - Layout::displacement], x[j], j, N);
               const Tensor<1, dim> &G = fev.shape_grad(j, q);
               for (unsigned int k = 0; k < dim; ++k)
-                f.grad_u[c - Layout::displacement][k] += x[j] * G[k];
+                add_independent(f.grad_u[c - Layout::displacement][k],
+                                x[j],
+                                j,
+                                G[k]);
             }
           else if (c == Layout::pressure)
-            f.p += x[j] * N;
+            add_independent(f.p, x[j], j, N);
           else
-            f.phi += x[j] * N;
+            add_independent(f.phi, x[j], j, N);
         }
       return f;
     }
 
     /** All fields with gradients (and the Hessians of velocity and
-     * displacement if @p hessians). */
+     * displacement if @p hessians); the same condition on @p x as for
+     * evaluate(). */
     template <typename Number>
     PointFields<Number>
     evaluate_fluid(const FEValuesBase<dim>         &fev,
@@ -160,42 +168,42 @@ namespace impinge
           if (c < Layout::displacement)
             {
               const unsigned int d = c - Layout::velocity;
-              f.v[d] += x[j] * N;
+              add_independent(f.v[d], x[j], j, N);
               for (unsigned int k = 0; k < dim; ++k)
-                f.grad_v[d][k] += x[j] * G[k];
+                add_independent(f.grad_v[d][k], x[j], j, G[k]);
               if (hessians)
                 {
                   const Tensor<2, dim> &H = fev.shape_hessian(j, q);
                   for (unsigned int k = 0; k < dim; ++k)
                     for (unsigned int l = 0; l < dim; ++l)
-                      f.hessian_v[d][k][l] += x[j] * H[k][l];
+                      add_independent(f.hessian_v[d][k][l], x[j], j, H[k][l]);
                 }
             }
           else if (c < Layout::pressure)
             {
               const unsigned int d = c - Layout::displacement;
-              f.u[d] += x[j] * N;
+              add_independent(f.u[d], x[j], j, N);
               for (unsigned int k = 0; k < dim; ++k)
-                f.grad_u[d][k] += x[j] * G[k];
+                add_independent(f.grad_u[d][k], x[j], j, G[k]);
               if (hessians)
                 {
                   const Tensor<2, dim> &H = fev.shape_hessian(j, q);
                   for (unsigned int k = 0; k < dim; ++k)
                     for (unsigned int l = 0; l < dim; ++l)
-                      f.hessian_u[d][k][l] += x[j] * H[k][l];
+                      add_independent(f.hessian_u[d][k][l], x[j], j, H[k][l]);
                 }
             }
           else if (c == Layout::pressure)
             {
-              f.p += x[j] * N;
+              add_independent(f.p, x[j], j, N);
               for (unsigned int k = 0; k < dim; ++k)
-                f.grad_p[k] += x[j] * G[k];
+                add_independent(f.grad_p[k], x[j], j, G[k]);
             }
           else
             {
-              f.phi += x[j] * N;
+              add_independent(f.phi, x[j], j, N);
               for (unsigned int k = 0; k < dim; ++k)
-                f.grad_phi[k] += x[j] * G[k];
+                add_independent(f.grad_phi[k], x[j], j, G[k]);
             }
         }
       return f;
@@ -434,6 +442,72 @@ namespace impinge
           const Tensor<1, dim, Number> flux = regularisation_flux(
             now.phi, grad_m_phi, n_old, fc.gamma, fc.epsilon);
 
+          // Every row is R_i += A N_i + B . Grad N_i with coefficients of
+          // the point, formed once here rather than once per row.
+          // Momentum, with grad_x psi = Grad psi F^{-1}: the stress, the
+          // grad-div term and the SUPG test function (a . grad_x psi)
+          // contract with F^{-T} into B_d; the inertia, the body and surface
+          // forces and the hoop terms (psi_r / r_x, 1 / r_x = Finv_zz / r)
+          // go into A_d.
+          const Number                            wJ       = w * g.J;
+          const Number                            gd_div_v = gamma_gd * div_v;
+          std::array<Number, dim>                 A_v;
+          std::array<Tensor<1, dim, Number>, dim> B_v;
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              Number conv = 0.;
+              for (unsigned int k = 0; k < dim; ++k)
+                conv += L[d][k] * a[k];
+              Tensor<1, dim, Number> S;
+              for (unsigned int k = 0; k < dim; ++k)
+                S[k] = stress[d][k];
+              S[d] += gd_div_v;
+              if (fc.supg)
+                {
+                  const Number t_r = tau * rho * r_m[d];
+                  for (unsigned int k = 0; k < dim; ++k)
+                    S[k] += t_r * a[k];
+                }
+              Number A =
+                rho * (dv_dt[d] + conv) -
+                (rho * ctx.gravity[d] + body_force[q][d] + surface_force[d]);
+              if (axi && d == 0)
+                A += (stress[2][2] + gd_div_v) * g.Finv[2][2] / r;
+              A_v[d] = wJ * A;
+              for (unsigned int m = 0; m < dim; ++m)
+                {
+                  Number b = 0.;
+                  for (unsigned int k = 0; k < dim; ++k)
+                    b += g.Finv[m][k] * S[k];
+                  B_v[d][m] = wJ * b;
+                }
+            }
+          // Mesh equation: JxW k Grad u_d . Grad psi.
+          std::array<Tensor<1, dim, Number>, dim> B_u;
+          if (fc.mesh_rows)
+            for (unsigned int d = 0; d < dim; ++d)
+              for (unsigned int k = 0; k < dim; ++k)
+                B_u[d][k] = fev.JxW(q) * mesh_k * now.grad_u[d][k];
+          // Continuity.
+          const Number A_p = -wJ * div_v;
+          // Phase field on the midpoint geometry: the time derivative of
+          // J phi, the convective and the regularisation flux through
+          // grad_m psi = Grad psi F_mid^{-1}.
+          const Number A_phi = w * (g.J * now.phi - g_old.J * was.phi) / dt;
+          Tensor<1, dim, Number> B_phi;
+          {
+            Tensor<1, dim, Number> f_m;
+            for (unsigned int k = 0; k < dim; ++k)
+              f_m[k] = flux[k] - now.phi * a_phi[k];
+            for (unsigned int m = 0; m < dim; ++m)
+              {
+                Number b = 0.;
+                for (unsigned int k = 0; k < dim; ++k)
+                  b += g_mid.Finv[m][k] * f_m[k];
+                B_phi[m] = w * g_mid.J * b;
+              }
+          }
+
           for (unsigned int i = 0; i < x.size(); ++i)
             {
               const unsigned int    c = component[i];
@@ -442,52 +516,20 @@ namespace impinge
               if (c < Layout::displacement)
                 {
                   const unsigned int d = c - Layout::velocity;
-                  // Row d of grad_x psi = Grad psi F^{-1}, with the hoop
-                  // entry psi_r / r.
-                  Tensor<1, dim, Number> gx      = spatial_gradient(g.Finv, G);
-                  Number                 m       = 0.;
-                  Number                 div_psi = gx[d];
-                  for (unsigned int k = 0; k < dim; ++k)
-                    m += stress[d][k] * gx[k];
-                  if (axi && d == 0)
-                    {
-                      const Number hoop = (N / r) * g.Finv[2][2];
-                      m += stress[2][2] * hoop;
-                      div_psi += hoop;
-                    }
-                  Number conv = 0.;
-                  for (unsigned int k = 0; k < dim; ++k)
-                    conv += L[d][k] * a[k];
-                  m += rho * (dv_dt[d] + conv) * N;
-                  m -= (rho * ctx.gravity[d] + body_force[q][d] +
-                        surface_force[d]) *
-                       N;
-                  m += gamma_gd * div_v * div_psi;
-                  if (fc.supg)
-                    m += tau * rho * (a * gx) * r_m[d];
-                  R[i] += w * g.J * m;
+                  R[i] += A_v[d] * N + B_v[d][0] * G[0] + B_v[d][1] * G[1];
                 }
               else if (c < Layout::pressure)
                 {
                   if (fc.mesh_rows)
                     {
                       const unsigned int d = c - Layout::displacement;
-                      Number             m = 0.;
-                      for (unsigned int k = 0; k < dim; ++k)
-                        m += now.grad_u[d][k] * G[k];
-                      R[i] += fev.JxW(q) * mesh_k * m;
+                      R[i] += B_u[d][0] * G[0] + B_u[d][1] * G[1];
                     }
                 }
               else if (c == Layout::pressure)
-                R[i] -= w * g.J * N * div_v;
+                R[i] += A_p * N;
               else
-                {
-                  const Tensor<1, dim, Number> gm =
-                    spatial_gradient(g_mid.Finv, G);
-                  R[i] += w * ((g.J * now.phi - g_old.J * was.phi) / dt * N -
-                               g_mid.J * now.phi * (a_phi * gm) +
-                               g_mid.J * (flux * gm));
-                }
+                R[i] += A_phi * N + B_phi[0] * G[0] + B_phi[1] * G[1];
             }
         }
     }
@@ -736,6 +778,24 @@ namespace impinge
             v_eff[d] = theta * now.v[d] + (1. - theta) * was.v[d];
           const Tensor<1, dim> b = ctx.rho * ctx.gravity + body_force[q];
 
+          // Rows as R_i += A N_i + B . Grad N_i, coefficients formed once
+          // per point: momentum A_d = w (rho dv_d/dt - b_d + P_zz / r for
+          // d = r), B_d = w P_d; kinematic A_d = w rho (du_d/dt - v_d).
+          std::array<Number, dim>                 A_v, A_u;
+          std::array<Tensor<1, dim, Number>, dim> B_v;
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              Number A = -b[d];
+              if (!ctx.quasi_static)
+                A += ctx.rho * dv_dt[d];
+              if (axi && d == 0)
+                A += P[2][2] / r;
+              A_v[d] = w * A;
+              for (unsigned int k = 0; k < dim; ++k)
+                B_v[d][k] = w * P[d][k];
+              A_u[d] = w * ctx.rho * (du_dt[d] - v_eff[d]);
+            }
+
           for (unsigned int i = 0; i < x.size(); ++i)
             {
               const unsigned int    c = component[i];
@@ -744,19 +804,10 @@ namespace impinge
               if (c < Layout::displacement)
                 {
                   const unsigned int d = c - Layout::velocity;
-                  Number             m = P[d][0] * G[0] + P[d][1] * G[1];
-                  if (axi && d == 0)
-                    m += P[2][2] * (N / r);
-                  if (!ctx.quasi_static)
-                    m += ctx.rho * dv_dt[d] * N;
-                  m -= b[d] * N;
-                  R[i] += w * m;
+                  R[i] += A_v[d] * N + B_v[d][0] * G[0] + B_v[d][1] * G[1];
                 }
               else if (c < Layout::pressure)
-                {
-                  const unsigned int d = c - Layout::displacement;
-                  R[i] += w * ctx.rho * (du_dt[d] - v_eff[d]) * N;
-                }
+                R[i] += A_u[c - Layout::displacement] * N;
             }
         }
     }

@@ -3,6 +3,8 @@
 
 #include <deal.II/differentiation/ad/sacado_product_types.h>
 
+#include <type_traits>
+
 #include <Sacado.hpp>
 
 /**
@@ -58,5 +60,40 @@ namespace dealii
     using type = Sacado::Fad::SFad<T, N>;
   };
 } // namespace dealii
+
+namespace impinge
+{
+  /** True for Sacado's statically sized forward AD number. */
+  template <typename T>
+  struct IsSFad : std::false_type
+  {};
+  template <typename T, int N>
+  struct IsSFad<Sacado::Fad::SFad<T, N>> : std::true_type
+  {};
+
+  /**
+   * f += c x_j for the j-th independent variable x_j of a cell Jacobian.
+   * With statically sized AD numbers the derivative of x_j is the unit
+   * vector e_j, so only the value and slot j of f change: one operation
+   * instead of one per derivative slot. Interpolating the fields at a
+   * quadrature point from the cell's DoFs is the largest share of the cell
+   * Jacobian otherwise. Other number types take the plain product.
+   */
+  template <typename Number>
+  inline void
+  add_independent(Number            &f,
+                  const Number      &x_j,
+                  const unsigned int j,
+                  const double       c)
+  {
+    if constexpr (IsSFad<Number>::value)
+      {
+        f.val() += c * x_j.val();
+        f.fastAccessDx(j) += c;
+      }
+    else
+      f += c * x_j;
+  }
+} // namespace impinge
 
 #endif
