@@ -515,10 +515,11 @@ namespace impinge
       prm.declare_entry(
         "Extrapolated initial guess",
         "true",
-        Patterns::Bool(),
-        "With Time stepping/Scheme = BDF2: start each step from "
+        Patterns::Selection("true|false|always"),
+        "true: with Time stepping/Scheme = BDF2, start each step from "
         "x_n + (dt/dt_prev) (x_n - x_{n-1}) instead of x_n, with the boundary "
-        "values of the new time. false: from x_n.");
+        "values of the new time; always: the same with every scheme; false: "
+        "from x_n.");
       prm.declare_entry("Verbose",
                         "false",
                         Patterns::Bool(),
@@ -547,13 +548,15 @@ namespace impinge
         prm.get_double("Relative residual tolerance");
       absolute_residual_tolerance =
         prm.get_double("Absolute residual tolerance");
-      update_tolerance      = prm.get_double("Update tolerance");
-      max_iterations        = prm.get_integer("Maximum iterations");
-      line_search           = prm.get_bool("Line search");
-      max_line_search_steps = prm.get_integer("Maximum line search steps");
-      extrapolate           = prm.get_bool("Extrapolated initial guess");
-      verbose               = prm.get_bool("Verbose");
-      check_jacobian        = prm.get_bool("Check Jacobian");
+      update_tolerance        = prm.get_double("Update tolerance");
+      max_iterations          = prm.get_integer("Maximum iterations");
+      line_search             = prm.get_bool("Line search");
+      max_line_search_steps   = prm.get_integer("Maximum line search steps");
+      const std::string guess = prm.get("Extrapolated initial guess");
+      extrapolate             = guess != "false";
+      extrapolate_always      = guess == "always";
+      verbose                 = prm.get_bool("Verbose");
+      check_jacobian          = prm.get_bool("Check Jacobian");
       prm.leave_subsection();
     }
 

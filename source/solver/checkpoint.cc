@@ -296,12 +296,11 @@ namespace impinge
     const std::string  fresh = checkpoint_path(dir, ".new");
 
     CheckpointState c;
-    c.fe_name        = fe.get_name();
-    c.n_coarse_cells = triangulation.n_cells(0);
-    c.n_dofs         = dofs.n_dofs();
-    c.n_ranks        = Utilities::MPI::n_mpi_processes(mpi_communicator);
-    c.has_older =
-      prm.time_stepping.scheme == TimeScheme::bdf2 && previous_dt > 0.;
+    c.fe_name              = fe.get_name();
+    c.n_coarse_cells       = triangulation.n_cells(0);
+    c.n_dofs               = dofs.n_dofs();
+    c.n_ranks              = Utilities::MPI::n_mpi_processes(mpi_communicator);
+    c.has_older            = keeps_history() && previous_dt > 0.;
     c.next_dt              = next_dt;
     c.time_step_parameter  = prm.time_stepping.time_step;
     c.successful_since_cut = successful_since_cut;
@@ -434,7 +433,7 @@ namespace impinge
     transfer.deserialize(levels);
     current = owned_work;
     old     = owned_work;
-    if (prm.time_stepping.scheme == TimeScheme::bdf2 && c.has_older)
+    if (keeps_history() && c.has_older)
       older = older_owned;
     else
       previous_dt = 0.; // BDF2 starts afresh, as after the first step
@@ -619,7 +618,7 @@ namespace impinge
       }
     current = interpolated[0];
     old     = interpolated[0];
-    if (prm.time_stepping.scheme == TimeScheme::bdf2 && c.has_older)
+    if (keeps_history() && c.has_older)
       older = interpolated[1];
     else
       previous_dt = 0.; // BDF2 starts afresh, as after the first step

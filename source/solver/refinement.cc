@@ -207,9 +207,8 @@ namespace impinge
     const StepQuantities before = compute_step_quantities();
 
     // The time levels that survive: the current (= old) state, and x_{n-1}
-    // when the BDF2 scheme has a history.
-    const bool history =
-      prm.time_stepping.scheme == TimeScheme::bdf2 && previous_dt > 0.;
+    // when the steps keep a history (BDF2, or the extrapolated guess).
+    const bool history = keeps_history() && previous_dt > 0.;
     parallel::distributed::SolutionTransfer<dim, BlockVector> transfer(dofs);
     triangulation.prepare_coarsening_and_refinement();
     std::vector<const BlockVector *> levels{&current};

@@ -628,8 +628,9 @@ namespace impinge
     const double t_new = current_time + dt;
 
     // Initial guess: the old state, whose first update brings the boundary
-    // values of t_new (increment_constraints); or, with BDF2, the linear
-    // extrapolation of the last two levels with the values of t_new set.
+    // values of t_new (increment_constraints); or, with BDF2 (any scheme with
+    // "always"), the linear extrapolation of the last two levels with the
+    // values of t_new set.
     // From x_n the BDF2 rates at the guess, (x_{n-1} - x_n)/(2 dt), are minus
     // half of the step's: in Turek-Hron FSI2 the first update then moved the
     // pressure by its own size and the second took it back.
@@ -637,8 +638,7 @@ namespace impinge
     const bool partitioned = prm.physics.coupling == "partitioned" &&
                              has_fluid && has_solid && !hold_solid;
     const bool extrapolate = prm.newton.extrapolate && !partitioned &&
-                             prm.time_stepping.scheme == TimeScheme::bdf2 &&
-                             previous_dt > 0.;
+                             keeps_history() && previous_dt > 0.;
     if (extrapolate)
       {
         const double r = dt / previous_dt;
@@ -714,7 +714,7 @@ namespace impinge
 
     if (stats.steps == 0)
       stats.first_step_residuals = residuals;
-    if (prm.time_stepping.scheme == TimeScheme::bdf2)
+    if (keeps_history())
       {
         older       = old;
         previous_dt = dt;

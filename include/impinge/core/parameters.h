@@ -263,7 +263,10 @@ namespace impinge
        * previous levels: the guess then has the step's mesh velocity and
        * acceleration, not minus half of them. */
       bool extrapolate = true;
-      bool verbose     = false;
+      /** The same extrapolation with the other schemes (theta, energy
+       * conserving); `Extrapolated initial guess = always`. */
+      bool extrapolate_always = false;
+      bool verbose            = false;
       /** Compare the Jacobian's action on each update with a finite
        * difference of the residual, per block: a diagnostic for a Newton
        * iteration that converges only linearly. */

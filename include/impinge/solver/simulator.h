@@ -514,9 +514,18 @@ namespace impinge
     std::unique_ptr<dealii::Function<dim>> traction;
     std::unique_ptr<dealii::Function<dim>> dirichlet; ///< (v, u, p, phi)
 
-    double       current_time     = 0.;
-    double       current_dt       = 0.;
-    double       previous_dt      = 0.; ///< t_n - t_{n-1}; 0: no history
+    double current_time = 0.;
+    double current_dt   = 0.;
+    double previous_dt  = 0.; ///< t_n - t_{n-1}; 0: no history
+    /** Whether x_{n-1} and t_n - t_{n-1} are kept from step to step: BDF2
+     * needs them, and so does the extrapolated guess of the other schemes
+     * (`Newton/Extrapolated initial guess = always`). */
+    bool
+    keeps_history() const
+    {
+      return prm.time_stepping.scheme == TimeScheme::bdf2 ||
+             prm.newton.extrapolate_always;
+    }
     unsigned int step_number      = 0;
     unsigned int output_count     = 0;
     double       next_output_time = 0.;
