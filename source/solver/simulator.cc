@@ -285,7 +285,7 @@ namespace impinge
     owned_work.reinit(owned_partitioning, mpi_communicator);
     current.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
     old.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
-    if (prm.time_stepping.scheme == TimeScheme::bdf2)
+    if (keeps_history())
       older.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
     curvature.reinit(owned_partitioning,
                      relevant_partitioning,

@@ -447,7 +447,7 @@ namespace impinge
     BlockVector system_rhs;
     BlockVector current;    ///< ghosted x_{n+1} (Newton iterate)
     BlockVector old;        ///< ghosted x_n
-    BlockVector older;      ///< ghosted x_{n-1}, Scheme = BDF2 only
+    BlockVector older;      ///< ghosted x_{n-1}, if keeps_history()
     BlockVector owned_work; ///< owned scratch vector
     /** Ghosted kappa_h [1/m] and nodal unit normal n_h = grad phi / |grad
      * phi| [-] in the phase-field block (compute_curvature). */
