@@ -76,8 +76,8 @@ namespace impinge
    * With statically sized AD numbers the derivative of x_j is the unit
    * vector e_j, so only the value and slot j of f change: one operation
    * instead of one per derivative slot. Interpolating the fields at a
-   * quadrature point from the cell's DoFs is the largest share of the cell
-   * Jacobian otherwise. Other number types take the plain product.
+   * quadrature point from the cell's DoFs is otherwise a large share of the
+   * cell Jacobian. Other number types take the plain product.
    */
   template <typename Number>
   inline void
