@@ -718,6 +718,13 @@ namespace impinge
                         "<Maximum level>. A lower value leaves the finest "
                         "level to the refinement regions, e.g. the contact "
                         "zone of an impact.");
+      prm.declare_entry("Solid cell weight",
+                        "1",
+                        Patterns::Double(0.01, 100.),
+                        "Cost of a solid cell relative to that of a fluid "
+                        "cell [-]: the mesh is partitioned over the ranks so "
+                        "that the sums of these weights, not the numbers of "
+                        "cells, are balanced.");
       prm.leave_subsection();
     }
 
@@ -736,6 +743,7 @@ namespace impinge
       interface_band         = prm.get_double("Interface band");
       interface_layers       = prm.get_integer("Interface layers");
       interface_level        = prm.get_integer("Interface level");
+      solid_cell_weight      = prm.get_double("Solid cell weight");
       kelly_field            = prm.get("Kelly field");
       const std::string text = prm.get("Refinement regions");
       prm.leave_subsection();

@@ -7,6 +7,8 @@
 
 #include <deal.II/fe/fe_values.h>
 
+#include <deal.II/grid/grid_tools.h>
+
 #include <deal.II/numerics/error_estimator.h>
 
 #include <impinge/geometry/mesh.h>
@@ -93,7 +95,20 @@ namespace impinge
           if (*hi >= rp.interface_band && *lo <= 1. - rp.interface_band)
             marked[cell->active_cell_index()] = 1;
         }
-    // Grow by layers of cells that share a vertex.
+    // Grow by layers of cells that share a vertex. A rank sees the marks of
+    // its ghost cells only as far as their own neighbours are visible to it,
+    // so after each layer the owners' marks replace them: without this the
+    // second layer, and the mesh, depended on the partition.
+    const auto owners_marks = [&]() {
+      GridTools::exchange_cell_data_to_ghosts<char, Triangulation<dim>>(
+        triangulation,
+        [&](const Triangulation<dim>::active_cell_iterator &cell)
+          -> std_cxx17::optional<char> {
+          return marked[cell->active_cell_index()];
+        },
+        [&](const Triangulation<dim>::active_cell_iterator &cell,
+            const char mark) { marked[cell->active_cell_index()] = mark; });
+    };
     for (unsigned int layer = 0; layer < rp.interface_layers; ++layer)
       {
         std::vector<char> vertex_marked(triangulation.n_vertices(), 0);
@@ -106,6 +121,7 @@ namespace impinge
             for (const auto v : cell->vertex_indices())
               if (vertex_marked[cell->vertex_index(v)])
                 marked[cell->active_cell_index()] = 1;
+        owners_marks();
       }
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned() && !Geometry::is_solid(cell))

@@ -51,7 +51,23 @@ namespace impinge
          FE_Q<dim>(parameters.finite_elements.phase_field_degree),
          1)
     , dofs(triangulation)
-  {}
+  {
+    // p4est balances the sum of the cell weights over the ranks. A cell
+    // about to be refined is asked for on behalf of its children, which
+    // inherit its material id, and a family about to be coarsened by its
+    // parent, whose children share one material: the id of the iterator is
+    // the one the future cells have.
+    const double solid_weight = prm.refinement.solid_cell_weight;
+    if (solid_weight != 1.)
+      triangulation.signals.weight.connect(
+        [solid_weight](const Triangulation<dim>::cell_iterator &cell,
+                       const Triangulation<dim>::CellStatus) -> unsigned int {
+          return Geometry::is_solid(cell) ?
+                   static_cast<unsigned int>(
+                     std::lround(1000. * solid_weight)) :
+                   1000u;
+        });
+  }
 
   Simulator::~Simulator()
   {

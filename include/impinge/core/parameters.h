@@ -338,6 +338,11 @@ namespace impinge
       /// regions (a contact zone finer than the rest of the interface).
       unsigned int                  interface_level = 0;
       std::vector<RefinementRegion> regions;
+      /** Cost of a solid cell relative to a fluid cell [-], the weight with
+       * which p4est balances the ranks' cells: a solid cell's assembly and
+       * solve cost differ from a fluid cell's, and counting cells alone
+       * leaves one rank waiting for the other. */
+      double solid_cell_weight = 1.;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
