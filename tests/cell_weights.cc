@@ -20,17 +20,17 @@
 
 using namespace dealii;
 using namespace impinge;
-using impinge_tests::agree;
 using impinge_tests::check;
 
 namespace
 {
+  /** A run's statistics and point values, and over the ranks the largest
+   * share of the cells and of the weights. */
   struct Result
   {
     RunStatistics       stats;
     std::vector<double> points;
-    /** Over the ranks: the largest share of the cells and of the weights. */
-    double cell_share = 0., weight_share = 0.;
+    double              cell_share = 0., weight_share = 0.;
   };
 
   Result
@@ -45,26 +45,23 @@ namespace
          << "\n  set Progress = false\n"
          << "  set Points = 0.1, 0; 0.2, 0.3; 0.05, 0.45; 0.3, 0.1; "
             "0.6, 0.6; 0.4, -0.1; 0.15, -0.35; 0.8, -0.45\nend\n";
-    Parameters::All  parameters;
-    ParameterHandler prm;
-    parameters.read_from_string(
-      impinge_tests::drop_on_soft_substrate(true, "", rest.str()), prm);
-    Simulator sim(parameters, MPI_COMM_WORLD);
-    sim.run();
-
-    double cells = 0., weights = 0.;
-    for (const auto &cell : sim.dof_handler().active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          cells += 1.;
-          weights += Geometry::is_solid(cell) ? solid_weight : 1.;
-        }
-    const double all_cells   = Utilities::MPI::sum(cells, MPI_COMM_WORLD);
-    const double all_weights = Utilities::MPI::sum(weights, MPI_COMM_WORLD);
-    return {sim.statistics(),
-            sim.point_values(),
-            Utilities::MPI::max(cells / all_cells, MPI_COMM_WORLD),
-            Utilities::MPI::max(weights / all_weights, MPI_COMM_WORLD)};
+    return impinge_tests::run_drop_on_soft_substrate(
+      rest.str(), [solid_weight](const Simulator &sim) {
+        double cells = 0., weights = 0.;
+        for (const auto &cell : sim.dof_handler().active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              cells += 1.;
+              weights += Geometry::is_solid(cell) ? solid_weight : 1.;
+            }
+        const double all_cells   = Utilities::MPI::sum(cells, MPI_COMM_WORLD);
+        const double all_weights = Utilities::MPI::sum(weights, MPI_COMM_WORLD);
+        return Result{sim.statistics(),
+                      sim.point_values(),
+                      Utilities::MPI::max(cells / all_cells, MPI_COMM_WORLD),
+                      Utilities::MPI::max(weights / all_weights,
+                                          MPI_COMM_WORLD)};
+      });
   }
 } // namespace
 
@@ -88,17 +85,16 @@ main(int argc, char **argv)
 
   const auto d = impinge_tests::largest_difference(b.points, a.points);
   out << "point values agree: " << check(d.within(1e-8)) << std::endl;
+  // Against the unweighted run, to 1e-8 of its value.
+  const auto same = [&](const double weighted, const double counted) {
+    return impinge_tests::check(
+      impinge_tests::agree(weighted, counted, counted, 1e-8));
+  };
   out << "liquid volume agrees: "
-      << check(agree(b.stats.last.liquid_volume,
-                     a.stats.last.liquid_volume,
-                     a.stats.last.liquid_volume,
-                     1e-8))
+      << same(b.stats.last.liquid_volume, a.stats.last.liquid_volume)
       << std::endl;
   out << "solid kinetic energy agrees: "
-      << check(agree(b.stats.last.kinetic_energy,
-                     a.stats.last.kinetic_energy,
-                     a.stats.last.kinetic_energy,
-                     1e-8))
+      << same(b.stats.last.kinetic_energy, a.stats.last.kinetic_energy)
       << std::endl;
   out << "same steps: " << check(a.stats.steps == b.stats.steps) << std::endl;
 }

@@ -56,13 +56,10 @@ namespace
          << "  set Progress = false\n"
          << "  set Points = 0.1, 0; 0.2, 0.3; 0.05, 0.45; 0.3, 0.1; "
             "0.6, 0.6; 0.9, 0.9; 0.4, -0.1; 0.15, -0.35; 0.8, -0.45\nend\n";
-    Parameters::All  parameters;
-    ParameterHandler prm;
-    parameters.read_from_string(
-      impinge_tests::drop_on_soft_substrate(true, "", rest.str()), prm);
-    Simulator sim(parameters, MPI_COMM_WORLD);
-    sim.run();
-    return {sim.statistics(), sim.point_values(), sim.time()};
+    return impinge_tests::run_drop_on_soft_substrate(
+      rest.str(), [](const Simulator &sim) {
+        return Result{sim.statistics(), sim.point_values(), sim.time()};
+      });
   }
 } // namespace
 

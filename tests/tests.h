@@ -5,6 +5,10 @@
 // compares, written by rank 0 only.
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <impinge/core/parameters.h>
+#include <impinge/solver/simulator.h>
 
 #include <algorithm>
 #include <cmath>
@@ -107,6 +111,20 @@ namespace impinge_tests
       << ", 0.3\n  set Drop velocity = 0, -1\nend\n"
       << rest;
     return s.str();
+  }
+
+  /** Run the axisymmetric drop_on_soft_substrate() case with @p rest and
+   * return what @p after reads off the simulator at the end. */
+  template <typename After>
+  auto
+  run_drop_on_soft_substrate(const std::string &rest, After &&after)
+  {
+    impinge::Parameters::All parameters;
+    dealii::ParameterHandler prm;
+    parameters.read_from_string(drop_on_soft_substrate(true, "", rest), prm);
+    impinge::Simulator sim(parameters, MPI_COMM_WORLD);
+    sim.run();
+    return after(sim);
   }
 
   /** |a - b| <= tol scale: agreement to a tolerance relative to the
