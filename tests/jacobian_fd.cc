@@ -17,6 +17,9 @@
 // The error is measured in all, per block against the block's own norm (the
 // phase field's and the pressure's rows are small next to the velocity's)
 // and on the rows of the open boundary's DoFs, where the face terms enter.
+// The SUPG run is repeated on a rigid substrate with a fixed mesh, where
+// the fluid cells are linearised in v, p and phi only (their displacement
+// DoFs are all fixed at zero): the reduced Jacobian must pass the same check.
 
 #include <impinge/solver/simulator.h>
 
@@ -35,7 +38,8 @@ namespace
         const bool supg,
         const bool curvature,
         const bool stiffened,
-        const bool do_nothing)
+        const bool do_nothing,
+        const bool rigid)
   {
     std::ostringstream fluid;
     fluid << "  set SUPG = " << (supg ? "true" : "false")
@@ -50,6 +54,9 @@ namespace
         (do_nothing ? "subsection Boundary conditions\n"
                       "  set Open form = do-nothing\nend\n" :
                       "") +
+        (rigid ? "subsection Physics\n  set Coupling = rigid\nend\n"
+                 "subsection Fluid\n  set Mesh motion = none\nend\n" :
+                 "") +
         "subsection Output\n  set Directory = output_jacobian_fd\n"
         "  set Progress = false\nend\n");
   }
@@ -61,17 +68,18 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   auto                            &out = impinge_tests::output();
   for (const bool axi : {false, true})
-    for (const auto &[supg, curvature, stiffened, do_nothing] :
-         {std::tuple(false, false, false, false),
-          std::tuple(false, false, false, true),
-          std::tuple(true, false, false, false),
-          std::tuple(true, true, false, false),
-          std::tuple(true, false, true, false)})
+    for (const auto &[supg, curvature, stiffened, do_nothing, rigid] :
+         {std::tuple(false, false, false, false, false),
+          std::tuple(false, false, false, true, false),
+          std::tuple(true, false, false, false, false),
+          std::tuple(true, true, false, false, false),
+          std::tuple(true, false, true, false, false),
+          std::tuple(true, false, false, false, true)})
       {
         Parameters::All  parameters;
         ParameterHandler prm;
         parameters.read_from_string(
-          input(axi, supg, curvature, stiffened, do_nothing), prm);
+          input(axi, supg, curvature, stiffened, do_nothing, rigid), prm);
         Simulator sim(parameters, MPI_COMM_WORLD);
         sim.run();
         const JacobianError error = sim.jacobian_error(0.02, 0.1, 1e-3);
@@ -80,9 +88,14 @@ main(int argc, char **argv)
             << (curvature ? ", curvature force" : "")
             << (stiffened ? ", Jacobian-stiffened mesh" : "")
             << (do_nothing ? ", do-nothing outflow" : "")
+            << (rigid ? ", rigid substrate and fixed mesh" : "")
             << ": |J d - FD| / |J d| below 1e-6 in all, in the v, u, p, phi "
                "blocks and on the open boundary: "
             << (error.max() < 1e-6 ? "yes" : "NO") << std::endl;
+        if (rigid)
+          out << "  fluid cells linearised without the displacement: "
+              << (sim.n_fixed_mesh_linearizations() > 0 ? "yes" : "NO")
+              << std::endl;
         std::cerr << "jacobian error " << error.total << ", blocks";
         for (const double b : error.block)
           std::cerr << ' ' << b;

@@ -14,6 +14,7 @@
 #include <impinge/solver/block_preconditioner.h>
 #include <impinge/solver/simulator.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -1121,6 +1122,19 @@ namespace impinge
               fe.system_to_component_index(j).second ==
                 fe.system_to_component_index(i).second)
             u_of[i] = j;
+    // The displacement DoFs of a cell, and the derivative slots of the
+    // other DoFs when the displacement is held constant (linearize below).
+    std::vector<unsigned int> u_local;
+    std::vector<int>          reduced_slots(n, -1);
+    unsigned int              n_free = 0;
+    for (unsigned int i = 0; i < n; ++i)
+      if (component[i] >= Layout::displacement &&
+          component[i] < Layout::pressure)
+        u_local.push_back(i);
+      else
+        reduced_slots[i] = n_free++;
+    const unsigned int n_reduced_slots = n == 44 ? 26 : n == 24 ? 16 : 0;
+
     const bool track_loads =
       !with_matrix && (has_solid || !prm.output.force_ids.empty());
     InterfaceLoads loads;
@@ -1312,18 +1326,30 @@ namespace impinge
         };
 
         // With AD numbers of type AD the derivatives of the residual are
-        // the exact cell Jacobian.
-        const auto linearize = [&](auto ad_zero) {
+        // the exact cell Jacobian. With @p slots the DoFs of slot -1 are
+        // held constant: their columns are left zero.
+        const auto linearize = [&](auto ad_zero, const int *slots) {
           using AD = decltype(ad_zero);
-          std::vector<AD> xa(n), Ra(n);
+          // A statically sized number's size() is its number of slots.
+          const unsigned int m = slots ? ad_zero.size() : n;
+          std::vector<AD>    xa(n), Ra(n);
           for (unsigned int i = 0; i < n; ++i)
-            xa[i] = AD(n, i, x[i]);
-          cell_residual(xa, Ra);
+            {
+              const int s = slots ? slots[i] : static_cast<int>(i);
+              xa[i]       = s >= 0 ? AD(m, s, x[i]) : AD(x[i]);
+            }
+          {
+            const ScopedIndependentSlots scope(slots);
+            cell_residual(xa, Ra);
+          }
           for (unsigned int i = 0; i < n; ++i)
             {
               cell_rhs[i] = -Ra[i].val();
               for (unsigned int j = 0; j < n; ++j)
-                cell_matrix(i, j) = Ra[i].dx(j);
+                {
+                  const int s       = slots ? slots[j] : static_cast<int>(j);
+                  cell_matrix(i, j) = s >= 0 ? Ra[i].dx(s) : 0.;
+                }
             }
         };
 
@@ -1331,13 +1357,29 @@ namespace impinge
           {
             // Statically sized AD numbers for the default elements
             // (Q2/Q2/Q1/Q1: 44 DoFs per cell; all Q1: 24), dynamically
-            // sized ones otherwise.
-            if (n == 44)
-              linearize(Sacado::Fad::SFad<double, 44>());
+            // sized ones otherwise. A fluid cell whose displacement DoFs
+            // are all fixed at zero (a fixed mesh) is linearised in the
+            // other fields only (26 or 16 slots).
+            const bool fixed_mesh =
+              !solid && n_free == n_reduced_slots &&
+              std::all_of(
+                u_local.begin(), u_local.end(), [&](const unsigned int i) {
+                  const auto *entries =
+                    cm.get_constraint_entries(local_dofs[i]);
+                  return entries != nullptr && entries->empty() &&
+                         !cm.is_inhomogeneously_constrained(local_dofs[i]);
+                });
+            fixed_mesh_linearizations += fixed_mesh ? 1 : 0;
+            if (fixed_mesh && n == 44)
+              linearize(Sacado::Fad::SFad<double, 26>(), reduced_slots.data());
+            else if (fixed_mesh && n == 24)
+              linearize(Sacado::Fad::SFad<double, 16>(), reduced_slots.data());
+            else if (n == 44)
+              linearize(Sacado::Fad::SFad<double, 44>(), nullptr);
             else if (n == 24)
-              linearize(Sacado::Fad::SFad<double, 24>());
+              linearize(Sacado::Fad::SFad<double, 24>(), nullptr);
             else
-              linearize(ADNumber());
+              linearize(ADNumber(), nullptr);
             cm.distribute_local_to_global(
               cell_matrix, cell_rhs, local_dofs, system_matrix, system_rhs);
             if (!solid && has_solid)

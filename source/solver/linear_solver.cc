@@ -87,12 +87,14 @@ namespace impinge
     const TrilinosWrappers::SparseMatrix *pressure_laplace,
     const double                          dt,
     const IndexSet                       *mesh_rows,
-    const bool                            back_substitution)
+    const bool                            back_substitution,
+    const bool                            displacement_prescribed)
     : J(J)
     , quasi_static(quasi_static)
     , parameters(parameters)
     , rigid_body_modes(rigid_body_modes)
     , constant_modes(constant_modes)
+    , displacement_prescribed(displacement_prescribed && !quasi_static)
     , fluid(pressure_mass != nullptr)
     , dt(dt)
     , back_substitution(back_substitution && fluid)
@@ -127,11 +129,16 @@ namespace impinge
       }
     else
       {
-        auxiliary.copy_from(Auu);
-        auxiliary.add(theta_dt, Avu);
+        if (this->displacement_prescribed)
+          jacobi_u.initialize(Auu);
+        else
+          {
+            auxiliary.copy_from(Auu);
+            auxiliary.add(theta_dt, Avu);
+          }
         // Rows of the fluid's mesh equation: no kinematic coupling to v
         // (A_uv = 0 there), so their Schur complement is A_uu itself.
-        if (mesh_rows != nullptr)
+        if (mesh_rows != nullptr && !this->displacement_prescribed)
           {
             // auxiliary is a copy of A_uu: same graph, same entry order, so
             // the row views can be copied into each other (Epetra's view of
@@ -164,10 +171,11 @@ namespace impinge
         // from 25 to 180 per Newton step as the air cushion loaded the
         // substrate; SSOR with Petrov-Galerkin aggregation keeps it at 14-21
         // (doc/solver.md, section 8).
-        build_amg(amg_second,
-                  auxiliary,
-                  true,
-                  parameters.displacement_amg == "symmetric");
+        if (!this->displacement_prescribed)
+          build_amg(amg_second,
+                    auxiliary,
+                    true,
+                    parameters.displacement_amg == "symmetric");
       }
     if (fluid)
       {
@@ -240,7 +248,7 @@ namespace impinge
         J.block(displacement_block, velocity_block)
           .vmult(tmp, dst.block(velocity_block));
         tmp.sadd(-1., src.block(displacement_block)); // r_u - A_uv y_v
-        amg_second.vmult(dst.block(displacement_block), tmp);
+        solve_displacement(dst.block(displacement_block), tmp);
       }
     if (!fluid)
       {
@@ -256,7 +264,7 @@ namespace impinge
     J.block(displacement_block, velocity_block)
       .vmult(tmp, dst.block(velocity_block));
     tmp.sadd(-1., src.block(displacement_block));
-    amg_second.vmult(dst.block(displacement_block), tmp);
+    solve_displacement(dst.block(displacement_block), tmp);
     if (back_substitution)
       {
         if (coupling_rhs.n_blocks() == 0)
@@ -273,6 +281,17 @@ namespace impinge
              {velocity_block, pressure_block, phase_field_block})
           dst.block(b) -= correction.block(b);
       }
+  }
+
+  void
+  BlockPreconditioner::solve_displacement(
+    TrilinosWrappers::MPI::Vector       &dst,
+    const TrilinosWrappers::MPI::Vector &src) const
+  {
+    if (displacement_prescribed)
+      jacobi_u.vmult(dst, src);
+    else
+      amg_second.vmult(dst, src);
   }
 
   void
@@ -550,6 +569,20 @@ namespace impinge
         TimerOutput::Scope t2(timer, "preconditioner setup");
         if (!rigid_body_modes)
           setup_null_space();
+        // Rigid and fluid-only runs constrain every displacement DoF.
+        using namespace Layout;
+        const types::global_dof_index u_offset =
+          owned_partitioning[velocity_block].size();
+        bool all_constrained = true;
+        for (const auto i : owned_partitioning[displacement_block])
+          if (!constraints.is_constrained(i + u_offset))
+            {
+              all_constrained = false;
+              break;
+            }
+        all_constrained =
+          Utilities::MPI::min(all_constrained ? 1 : 0, mpi_communicator) == 1;
+
         preconditioner.reset();
         preconditioner = std::make_unique<BlockPreconditioner>(
           system_matrix,
@@ -563,8 +596,8 @@ namespace impinge
           dt,
           has_fluid && has_solid ? &mesh_rows : nullptr,
           // Only a moving fluid mesh makes the fluid rows depend on u.
-          ls.displacement_coupling == "full" &&
-            prm.fluid.mesh_motion != "none");
+          ls.displacement_coupling == "full" && prm.fluid.mesh_motion != "none",
+          all_constrained);
         preconditioner_is_current = true;
       }
 

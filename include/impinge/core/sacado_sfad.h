@@ -71,13 +71,50 @@ namespace impinge
   struct IsSFad<Sacado::Fad::SFad<T, N>> : std::true_type
   {};
 
+  namespace internal
+  {
+    /** The derivative slot of each local DoF while a cell is linearised with
+     * fewer independent variables than DoFs (-1: held constant); nullptr:
+     * slot j for DoF j. Set only through ScopedIndependentSlots. */
+    inline thread_local const int *independent_slots = nullptr;
+  } // namespace internal
+
   /**
-   * f += c x_j for the j-th independent variable x_j of a cell Jacobian.
+   * Declares, for the lifetime of the object, which derivative slot of the
+   * statically sized AD numbers each local DoF of the cell occupies (-1 for
+   * a DoF held constant). A cell whose displacement DoFs are all fixed at
+   * zero (a fixed fluid mesh) needs no derivatives with respect to them:
+   * with the Q2/Q2/Q1/Q1 element it is linearised with 26 instead of 44
+   * derivative slots, and every AD operation costs that much less.
+   */
+  class ScopedIndependentSlots
+  {
+  public:
+    explicit ScopedIndependentSlots(const int *slots)
+      : previous(internal::independent_slots)
+    {
+      internal::independent_slots = slots;
+    }
+    ~ScopedIndependentSlots()
+    {
+      internal::independent_slots = previous;
+    }
+    ScopedIndependentSlots(const ScopedIndependentSlots &) = delete;
+    ScopedIndependentSlots &
+    operator=(const ScopedIndependentSlots &) = delete;
+
+  private:
+    const int *previous;
+  };
+
+  /**
+   * f += c x_j for the j-th local DoF x_j of a cell Jacobian.
    * With statically sized AD numbers the derivative of x_j is the unit
-   * vector e_j, so only the value and slot j of f change: one operation
-   * instead of one per derivative slot. Interpolating the fields at a
-   * quadrature point from the cell's DoFs is otherwise a large share of the
-   * cell Jacobian. Other number types take the plain product.
+   * vector of its slot (slot j, or the one ScopedIndependentSlots gives),
+   * so only the value and that slot of f change: one operation instead of
+   * one per derivative slot. Interpolating the fields at a quadrature point
+   * from the cell's DoFs is otherwise a large share of the cell Jacobian.
+   * Other number types take the plain product.
    */
   template <typename Number>
   inline void
@@ -89,7 +126,11 @@ namespace impinge
     if constexpr (IsSFad<Number>::value)
       {
         f.val() += c * x_j.val();
-        f.fastAccessDx(j) += c;
+        const int slot = internal::independent_slots ?
+                           internal::independent_slots[j] :
+                           static_cast<int>(j);
+        if (slot >= 0)
+          f.fastAccessDx(slot) += c;
       }
     else
       f += c * x_j;

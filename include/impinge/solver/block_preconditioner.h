@@ -45,6 +45,11 @@ namespace impinge
    * Laplacian), which weighs each phase with its own density and viscosity
    * and so stays robust at large density ratios; then AMG on the velocity
    * block with the pressure and phase-field couplings moved to the right.
+   * Where the displacement is prescribed at every DoF (no solid solved and
+   * a fixed or prescribed fluid mesh: rigid and fluid-only runs) its rows
+   * hold only their diagonal, and Jacobi solves them exactly. AMG would
+   * find nothing to coarsen in that diagonal and hand the whole block,
+   * with its full sparsity pattern, to its coarse direct solver.
    * With Linear solver/Displacement coupling = full (and a moving fluid
    * mesh) the displacement solve
    * is followed by the back substitution y_f -= P_f^{-1} A_fu y_u of the
@@ -72,6 +77,8 @@ namespace impinge
      *        solve by the back substitution for the fluid rows' dependence
      *        on u (a moving fluid mesh; Linear solver/Displacement
      *        coupling = full).
+     * @param displacement_prescribed  every displacement DoF is
+     *        constrained: its block is diagonal and gets Jacobi.
      */
     BlockPreconditioner(
       const BlockMatrix                            &J,
@@ -84,7 +91,8 @@ namespace impinge
       const dealii::TrilinosWrappers::SparseMatrix *pressure_laplace  = nullptr,
       double                                        dt                = 1.,
       const dealii::IndexSet                       *mesh_rows         = nullptr,
-      bool                                          back_substitution = false);
+      bool                                          back_substitution = false,
+      bool displacement_prescribed                                    = false);
 
     void
     vmult(BlockVector &dst, const BlockVector &src) const;
@@ -94,6 +102,12 @@ namespace impinge
      * the displacement entries of @p src and @p dst are not used. */
     void
     apply_fluid(BlockVector &dst, const BlockVector &src) const;
+
+    /** The displacement block's inner solve: AMG on S, or Jacobi where
+     * the displacement is prescribed. */
+    void
+    solve_displacement(dealii::TrilinosWrappers::MPI::Vector       &dst,
+                       const dealii::TrilinosWrappers::MPI::Vector &src) const;
 
     void
     build_amg(dealii::TrilinosWrappers::PreconditionAMG    &amg,
@@ -110,9 +124,12 @@ namespace impinge
     /** S (dynamic) or the positive mass -A_uv (quasi-static). */
     dealii::TrilinosWrappers::SparseMatrix auxiliary;
     /** K = A_vu with the constrained diagonal (quasi-static only). */
-    dealii::TrilinosWrappers::SparseMatrix        stiffness;
-    dealii::TrilinosWrappers::PreconditionAMG     amg_first, amg_second;
-    dealii::TrilinosWrappers::PreconditionJacobi  jacobi_p, jacobi_phi;
+    dealii::TrilinosWrappers::SparseMatrix       stiffness;
+    dealii::TrilinosWrappers::PreconditionAMG    amg_first, amg_second;
+    dealii::TrilinosWrappers::PreconditionJacobi jacobi_p, jacobi_phi;
+    /** The displacement block when all its DoFs are constrained. */
+    dealii::TrilinosWrappers::PreconditionJacobi  jacobi_u;
+    const bool                                    displacement_prescribed;
     mutable dealii::TrilinosWrappers::MPI::Vector tmp;
 
     // Fluid part.

@@ -160,6 +160,13 @@ namespace impinge
     {
       return stats;
     }
+    /** Cell Jacobians this process computed without derivatives in the
+     * displacement (fluid cells of a fixed mesh, see assemble()). */
+    unsigned long
+    n_fixed_mesh_linearizations() const
+    {
+      return fixed_mesh_linearizations;
+    }
     const Parameters::All &
     parameters() const
     {
@@ -455,8 +462,10 @@ namespace impinge
     std::array<BlockVector, dim> interface_normal;
 
     // Linear solver data.
-    std::unique_ptr<BlockPreconditioner>   preconditioner;
-    bool                                   preconditioner_is_current = false;
+    std::unique_ptr<BlockPreconditioner> preconditioner;
+    bool                                 preconditioner_is_current = false;
+    /** See n_fixed_mesh_linearizations(). */
+    unsigned long                          fixed_mesh_linearizations = 0;
     std::unique_ptr<Epetra_MultiVector>    rigid_body_modes;
     std::vector<std::vector<bool>>         constant_modes;
     dealii::TrilinosWrappers::SparseMatrix monolithic_matrix;
