@@ -220,14 +220,28 @@ namespace impinge
             cell->clear_coarsen_flag();
         }
 
+    // The smoothing of the flags (2:1 balance, whole families for
+    // coarsening) may leave none: then the mesh does not change, and the
+    // state, the DoFs and the preconditioner stay as they are.
+    triangulation.prepare_coarsening_and_refinement();
+    bool changes = false;
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned() &&
+          (cell->refine_flag_set() || cell->coarsen_flag_set()))
+        {
+          changes = true;
+          break;
+        }
+    if (Utilities::MPI::max(changes ? 1 : 0, mpi_communicator) == 0)
+      return;
+
     const StepQuantities before = compute_step_quantities();
 
     // The time levels that survive: the current (= old) state, and x_{n-1}
     // when the steps keep a history (BDF2, or the extrapolated guess).
     const bool history = keeps_history() && previous_dt > 0.;
     parallel::distributed::SolutionTransfer<dim, BlockVector> transfer(dofs);
-    triangulation.prepare_coarsening_and_refinement();
-    std::vector<const BlockVector *> levels{&current};
+    std::vector<const BlockVector *>                          levels{&current};
     if (history)
       levels.push_back(&older);
     transfer.prepare_for_coarsening_and_refinement(levels);
