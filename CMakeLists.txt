@@ -10,6 +10,16 @@ endif()
 
 project(impinge CXX)
 
+# Debian's deal.II passes on its own package build's "-g" in
+# DEAL_II_CXX_FLAGS. Debug information makes each translation unit about
+# 30 % slower to compile (33 s instead of 25 s for a test) and its object ten
+# times larger; Release builds leave it out unless asked for.
+option(IMPINGE_DEBUG_INFO "Compile Release builds with -g" OFF)
+if(NOT IMPINGE_DEBUG_INFO)
+  string(REGEX REPLACE "(^| )-g( |$)" " " DEAL_II_CXX_FLAGS
+    "${DEAL_II_CXX_FLAGS}")
+endif()
+
 foreach(_feature TRILINOS P4EST MPI)
   if(NOT DEAL_II_WITH_${_feature})
     message(FATAL_ERROR "impinge needs deal.II built with ${_feature}.")

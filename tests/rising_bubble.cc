@@ -9,9 +9,10 @@
 // is the phase phi = 1 here. The surface tension is
 // semi-implicit: with the fully implicit one FGMRES needs up to 1000
 // iterations per step once the bubble deforms (doc/fluid-validation.md).
-// Newton starts from the extrapolated state and stops at 1e-6 of the
-// reference residual: to t = 0.6 that takes 161 instead of 272 Newton
-// iterations and moves the rise velocity by 7e-9 (doc/fluid-validation.md).
+// Newton starts from the extrapolated state and stops at 1e-5 of the
+// reference residual: to t = 1.2 that takes 243 instead of 402 Newton
+// iterations at 1e-6 and moves the rise velocity by 6e-7
+// (doc/fluid-validation.md).
 
 #include <impinge/solver/simulator.h>
 
@@ -44,7 +45,7 @@ main(int argc, char **argv)
     << "subsection Time stepping\n  set Time step = 0.005\n"
     << "  set End time = 3\nend\n"
     << "subsection Newton\n  set Extrapolated initial guess = always\n"
-    << "  set Relative residual tolerance = 1e-6\nend\n"
+    << "  set Relative residual tolerance = 1e-5\nend\n"
     << "subsection Mesh refinement\n  set Initial global refinements = 1\n"
     << "  set Minimum level = 1\n  set Maximum level = 3\n"
     << "  set Interface refinement = true\n"

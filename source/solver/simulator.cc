@@ -277,11 +277,30 @@ namespace impinge
 
     // Constrained rows keep their entries: the quasi-static preconditioner
     // writes their diagonal into the off-diagonal blocks.
+    // Where every displacement DoF is fixed at zero (rigid and fluid-only
+    // runs on a fixed mesh) its rows carry only the constraint diagonal and
+    // its columns are condensed away: the pattern keeps just the couplings
+    // of each displacement component with itself, which hold that diagonal.
+    // In the rising bubble the displacement entries were about half of the
+    // matrix, carried through every product with it and every set-up of the
+    // pattern.
     TrilinosWrappers::BlockSparsityPattern sp(owned_partitioning,
                                               owned_partitioning,
                                               relevant_partitioning,
                                               mpi_communicator);
+    Table<2, DoFTools::Coupling>           coupling(Layout::n_components,
+                                          Layout::n_components);
+    coupling.fill(DoFTools::always);
+    displacement_fixed = all_displacement_fixed();
+    if (displacement_fixed)
+      for (unsigned int c = Layout::displacement; c < Layout::pressure; ++c)
+        for (unsigned int d = 0; d < Layout::n_components; ++d)
+          {
+            coupling(c, d) = c == d ? DoFTools::always : DoFTools::none;
+            coupling(d, c) = coupling(c, d);
+          }
     DoFTools::make_sparsity_pattern(dofs,
+                                    coupling,
                                     sp,
                                     newton_constraints,
                                     true,
@@ -308,6 +327,34 @@ namespace impinge
                      mpi_communicator);
     for (auto &n : interface_normal)
       n.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
+  }
+
+  bool
+  Simulator::all_displacement_fixed() const
+  {
+    // The DoFs of the owned cells: their rows and condensed columns are
+    // the ones this process puts into the sparsity pattern.
+    bool                                 fixed = true;
+    std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (fixed && cell->is_locally_owned())
+        {
+          cell->get_dof_indices(local_dofs);
+          for (unsigned int i = 0; i < local_dofs.size(); ++i)
+            {
+              const unsigned int c = fe.system_to_component_index(i).first;
+              if (c < Layout::displacement || c >= Layout::pressure)
+                continue;
+              const auto *entries =
+                newton_constraints.get_constraint_entries(local_dofs[i]);
+              if (entries == nullptr || !entries->empty())
+                {
+                  fixed = false;
+                  break;
+                }
+            }
+        }
+    return Utilities::MPI::min(fixed ? 1 : 0, mpi_communicator) == 1;
   }
 
   void
@@ -456,26 +503,36 @@ namespace impinge
     velocity_new.set_time(t);
     velocity_old.set_time(t_old);
 
+    // On a fixed mesh with no solid or a rigid one every displacement DoF
+    // is zero, which the DoFs of ghost cells are told too: a hanging node of
+    // an owned cell whose parents lie on a ghost cell only is then resolved
+    // to zero with no entries, as all_displacement_fixed() asks.
+    const bool displacement_zero = mesh_fixed && (!has_solid || rigid_solid);
     const std::vector<Point<dim>> &unit_points = fe.get_unit_support_points();
     std::vector<char>              done(n_local, 0);
     for (const auto &cell : dofs.active_cell_iterators())
-      if (cell->is_locally_owned())
+      if (cell->is_locally_owned() || (displacement_zero && cell->is_ghost()))
         {
           cell->get_dof_indices(local_dofs);
           for (unsigned int i = 0; i < n; ++i)
             {
-              const auto idx = local_dofs[i];
-              const auto k   = locally_relevant.index_within_set(idx);
-              if (done[k] || !on_owned[k] || constraints.is_constrained(idx))
+              const auto         idx = local_dofs[i];
+              const auto         k   = locally_relevant.index_within_set(idx);
+              const unsigned int c   = fe.system_to_component_index(i).first;
+              const bool         displacement =
+                c >= Layout::displacement && c < Layout::pressure;
+              if (done[k] || constraints.is_constrained(idx) ||
+                  (!on_owned[k] && !(displacement_zero && displacement)))
                 continue;
-              done[k]              = 1;
-              const unsigned int c = fe.system_to_component_index(i).first;
-              const bool         fluid_only = on_fluid[k] && !on_solid[k];
+              done[k]               = 1;
+              const bool fluid_only = on_fluid[k] && !on_solid[k];
 
               // value at t, value at t_old; nan: not constrained.
               double value    = std::numeric_limits<double>::quiet_NaN();
               double previous = 0.;
-              if (c >= Layout::pressure && !on_fluid[k])
+              if (!on_owned[k])
+                value = 0.;
+              else if (c >= Layout::pressure && !on_fluid[k])
                 value = 0.;
               else if (c < Layout::pressure && on_solid[k] && rigid_solid)
                 value = 0.;

@@ -160,6 +160,15 @@ namespace impinge
     {
       return stats;
     }
+    /** Whether every displacement DoF is constrained with no entries
+     * (rigid and fluid-only runs): the matrix then holds no displacement
+     * couplings but each component's with itself (setup_dofs()), and the
+     * displacement block is preconditioned by Jacobi. */
+    bool
+    displacement_is_fixed() const
+    {
+      return displacement_fixed;
+    }
     /** Cell Jacobians this process computed without derivatives in the
      * displacement (fluid cells of a fixed mesh, see assemble()). */
     unsigned long
@@ -221,6 +230,10 @@ namespace impinge
      * step). */
     void
     make_constraints(double t_new, double t_old);
+    /** Whether on every rank each displacement DoF of the owned cells is
+     * constrained in newton_constraints with no entries (collective). */
+    bool
+    all_displacement_fixed() const;
     void
     apply_initial_conditions();
     /** Make the initial velocity discretely divergence-free. */
@@ -464,6 +477,8 @@ namespace impinge
     // Linear solver data.
     std::unique_ptr<BlockPreconditioner> preconditioner;
     bool                                 preconditioner_is_current = false;
+    /** See displacement_is_fixed(); set by setup_dofs(). */
+    bool displacement_fixed = false;
     /** See n_fixed_mesh_linearizations(). */
     unsigned long                          fixed_mesh_linearizations = 0;
     std::unique_ptr<Epetra_MultiVector>    rigid_body_modes;
