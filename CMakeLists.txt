@@ -31,12 +31,31 @@ file(GLOB_RECURSE IMPINGE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/source/*/*.cc)
 add_library(impinge_lib ${IMPINGE_SOURCES})
 target_include_directories(impinge_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
-set_target_properties(impinge_lib PROPERTIES CXX_STANDARD 17)
+# The language standard is deal.II's (-std=c++17 in DEAL_II_CXX_FLAGS), the
+# same for the library, the executable and the tests, which share the
+# precompiled header below.
 deal_ii_setup_target(impinge_lib)
+
+# Precompiled headers: the simulator's header brings in deal.II's
+# triangulation, finite element and Trilinos headers, and parsing them is
+# most of what a translation unit costs to compile (23 of the 25 s of a
+# test). The library precompiles them once; the executable and the .cc
+# tests (tests/CMakeLists.txt) reuse its header, which GCC accepts for the
+# same compiler flags (-Winvalid-pch says when it does not).
+option(IMPINGE_PRECOMPILED_HEADERS "Precompile the common headers" ON)
+if(IMPINGE_PRECOMPILED_HEADERS)
+  target_precompile_headers(impinge_lib PRIVATE
+    <impinge/solver/simulator.h>
+    <deal.II/base/quadrature_lib.h>
+    <deal.II/fe/fe_values.h>)
+endif()
 
 add_executable(impinge ${CMAKE_SOURCE_DIR}/source/main.cc)
 target_link_libraries(impinge impinge_lib)
 deal_ii_setup_target(impinge)
+if(IMPINGE_PRECOMPILED_HEADERS)
+  target_precompile_headers(impinge REUSE_FROM impinge_lib)
+endif()
 
 option(IMPINGE_ENABLE_TESTS "Configure the test suite" ON)
 if(IMPINGE_ENABLE_TESTS)

@@ -48,36 +48,20 @@ if(TEST tests/rising_bubble.mpirun=2.release)
     TIMEOUT 2400)
 endif()
 
-# Precompiled headers. Every .cc test includes tests.h, and with it the
-# simulator's header with deal.II's triangulation, finite element and
-# Trilinos headers: parsing them takes 23 of the 25 s a test needs to
-# compile. One object library precompiles them in the main build (it is not
-# EXCLUDE_FROM_ALL, so the tests, built from within ctest, find it up to
-# date), and every test reuses it (8 s instead of 25 s each). The donor gets
-# the tests' flags and definitions: GCC ignores a precompiled header built
-# with different ones (-Winvalid-pch says so).
-add_library(impinge_test_headers OBJECT
-  ${CMAKE_CURRENT_SOURCE_DIR}/precompiled_headers.cc)
-deal_ii_setup_target(impinge_test_headers RELEASE)
-target_include_directories(impinge_test_headers PRIVATE
-  ${CMAKE_SOURCE_DIR}/include)
-set_property(TARGET impinge_test_headers APPEND PROPERTY COMPILE_DEFINITIONS
-  SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-  TESTING_ENVIRONMENT=${TESTING_ENVIRONMENT})
-target_precompile_headers(impinge_test_headers PRIVATE
-  ${CMAKE_CURRENT_SOURCE_DIR}/tests.h
-  <deal.II/base/quadrature_lib.h>
-  <deal.II/fe/fe_values.h>)
-file(GLOB _cc_tests ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-foreach(_file ${_cc_tests})
-  get_filename_component(_name ${_file} NAME_WE)
-  if(TARGET tests.${_name}.release)
-    target_precompile_headers(tests.${_name}.release
-      REUSE_FROM impinge_test_headers)
-    # The harness's guard file is empty: loading the header would only
-    # cost time.
-    set_source_files_properties(
-      ${CMAKE_CURRENT_BINARY_DIR}/${_name}.release/interrupt_guard.cc
-      PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
-  endif()
-endforeach()
+# The .cc tests reuse the library's precompiled header (../CMakeLists.txt):
+# they all include the simulator's header through tests.h, and compile in
+# 8 s each instead of 25 s. The guard file the harness adds to each test is
+# empty: loading the header would only cost time there.
+if(IMPINGE_PRECOMPILED_HEADERS)
+  file(GLOB _cc_tests ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+  foreach(_file ${_cc_tests})
+    get_filename_component(_name ${_file} NAME_WE)
+    if(TARGET tests.${_name}.release)
+      target_precompile_headers(tests.${_name}.release
+        REUSE_FROM impinge_lib)
+      set_source_files_properties(
+        ${CMAKE_CURRENT_BINARY_DIR}/${_name}.release/interrupt_guard.cc
+        PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+    endif()
+  endforeach()
+endif()
