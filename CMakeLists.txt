@@ -1,4 +1,5 @@
-cmake_minimum_required(VERSION 3.13.4)
+# 3.16: target_precompile_headers.
+cmake_minimum_required(VERSION 3.16)
 
 find_package(deal.II 9.4 REQUIRED
   HINTS ${deal.II_DIR} ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
@@ -12,8 +13,8 @@ project(impinge CXX)
 
 # Debian's deal.II passes on its own package build's "-g" in
 # DEAL_II_CXX_FLAGS. Debug information makes each translation unit about
-# 30 % slower to compile (33 s instead of 25 s for a test) and its object ten
-# times larger; Release builds leave it out unless asked for.
+# 30 % slower to compile (33 s instead of 25 s for a test) and its object
+# fifteen times larger; Release builds leave it out unless asked for.
 option(IMPINGE_DEBUG_INFO "Compile Release builds with -g" OFF)
 if(NOT IMPINGE_DEBUG_INFO)
   string(REGEX REPLACE "(^| )-g( |$)" " " DEAL_II_CXX_FLAGS

@@ -10,9 +10,9 @@
 // semi-implicit: with the fully implicit one FGMRES needs up to 1000
 // iterations per step once the bubble deforms (doc/fluid-validation.md).
 // Newton starts from the extrapolated state and stops at 1e-5 of the
-// reference residual: to t = 1.2 that takes 243 instead of 402 Newton
-// iterations at 1e-6 and moves the rise velocity by 6e-7
-// (doc/fluid-validation.md).
+// reference residual: to t = 1.2 that takes 242 instead of 401 Newton
+// iterations at 1e-6 and moves the rise velocity by at most 6e-7 over
+// those steps (doc/fluid-validation.md).
 
 #include <impinge/solver/simulator.h>
 
@@ -90,4 +90,9 @@ main(int argc, char **argv)
       << ", phi within 1e-3 of [0, 1]: "
       << (st.min_phi > -1e-3 && st.max_phi < 1. + 1e-3 ? "yes" : "NO")
       << std::endl;
+  // On a fixed mesh every displacement DoF is fixed on every rank, ghost
+  // cells' hanging nodes included: the matrix leaves out the displacement
+  // couplings (Simulator::displacement_is_fixed()).
+  out << "displacement couplings left out of the matrix: "
+      << (sim.displacement_is_fixed() ? "yes" : "NO") << std::endl;
 }

@@ -277,13 +277,14 @@ namespace impinge
 
     // Constrained rows keep their entries: the quasi-static preconditioner
     // writes their diagonal into the off-diagonal blocks.
-    // Where every displacement DoF is fixed at zero (rigid and fluid-only
-    // runs on a fixed mesh) its rows carry only the constraint diagonal and
-    // its columns are condensed away: the pattern keeps just the couplings
-    // of each displacement component with itself, which hold that diagonal.
-    // In the rising bubble the displacement entries were about half of the
-    // matrix, carried through every product with it and every set-up of the
-    // pattern.
+    // Where every displacement DoF is constrained with no entries (rigid and
+    // fluid-only runs on a fixed mesh) its rows carry only the constraint
+    // diagonal and its columns are condensed away: the pattern keeps just
+    // the couplings of each displacement component with itself, which hold
+    // that diagonal. The other entries were stored zeros, set up at every
+    // mesh change and carried through every product with the matrix (in
+    // the rising bubble the set-up after a mesh change took twice as long).
+    // Not in quasi-static runs, whose preconditioner needs those entries.
     TrilinosWrappers::BlockSparsityPattern sp(owned_partitioning,
                                               owned_partitioning,
                                               relevant_partitioning,
@@ -291,7 +292,8 @@ namespace impinge
     Table<2, DoFTools::Coupling>           coupling(Layout::n_components,
                                           Layout::n_components);
     coupling.fill(DoFTools::always);
-    displacement_fixed = all_displacement_fixed();
+    displacement_fixed =
+      !prm.time_stepping.quasi_static && all_displacement_fixed();
     if (displacement_fixed)
       for (unsigned int c = Layout::displacement; c < Layout::pressure; ++c)
         for (unsigned int d = 0; d < Layout::n_components; ++d)

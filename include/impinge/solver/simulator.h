@@ -161,9 +161,9 @@ namespace impinge
       return stats;
     }
     /** Whether every displacement DoF is constrained with no entries
-     * (rigid and fluid-only runs): the matrix then holds no displacement
-     * couplings but each component's with itself (setup_dofs()), and the
-     * displacement block is preconditioned by Jacobi. */
+     * (rigid and fluid-only runs on a fixed mesh, not quasi-static): the
+     * matrix then holds no displacement couplings but each component's with
+     * itself (setup_dofs()). */
     bool
     displacement_is_fixed() const
     {
