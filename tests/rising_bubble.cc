@@ -12,7 +12,10 @@
 // Newton starts from the extrapolated state and stops at 1e-5 of the
 // reference residual: to t = 1.2 that takes 242 instead of 401 Newton
 // iterations at 1e-6 and moves the rise velocity by at most 6e-7 over
-// those steps (doc/fluid-validation.md).
+// those steps (doc/fluid-validation.md). The first update of a step uses
+// the Jacobian and preconditioner of an earlier step while they reduce the
+// residual tenfold per update (Reuse Jacobian): 248 instead of 603
+// Jacobians, the extrema and the centroid moving by at most 3.3e-6.
 
 #include <impinge/solver/simulator.h>
 
@@ -45,7 +48,8 @@ main(int argc, char **argv)
     << "subsection Time stepping\n  set Time step = 0.005\n"
     << "  set End time = 3\nend\n"
     << "subsection Newton\n  set Extrapolated initial guess = always\n"
-    << "  set Relative residual tolerance = 1e-5\nend\n"
+    << "  set Relative residual tolerance = 1e-5\n"
+    << "  set Reuse Jacobian = true\nend\n"
     << "subsection Mesh refinement\n  set Initial global refinements = 1\n"
     << "  set Minimum level = 1\n  set Maximum level = 3\n"
     << "  set Interface refinement = true\n"

@@ -13,7 +13,9 @@
 // the refinement and stay below 1e-3 sigma/mu. Under gravity, 30 steps
 // of 0.5 ms (15 ms, about one viscous-capillary time mu R / sigma) with
 // the band at R/16: the load must be the fluid's weight within 0.5 %
-// (doc/coupling.md, section 8).
+// (doc/coupling.md, section 8). Each step starts from the extrapolated state
+// and solves with the direct solver's factors of an earlier step while they
+// reduce the residual tenfold per update (Newton/Reuse Jacobian).
 
 #include <deal.II/base/numbers.h>
 
@@ -68,6 +70,8 @@ namespace
       << "  set Interface refinement = true\n"
       << "  set Refinement interval = 5\nend\n"
       << "subsection Linear solver\n  set Method = direct\nend\n"
+      << "subsection Newton\n  set Extrapolated initial guess = always\n"
+      << "  set Reuse Jacobian = true\nend\n"
       << "subsection Boundary conditions\n  set Roller = 0, 3, 5\n"
       << "  set Fixed = 2\n  set Open = 4\nend\n"
       << "subsection Initial conditions\n  set Drop radius = 1e-3\n"

@@ -14,7 +14,9 @@
 // smaller on the finer mesh (largest speed and kinetic energy, in both
 // geometries), keep the Laplace jump within 2 % there, and stay at least
 // ten times below the stress form on the finer mesh
-// (doc/fluid-validation.md).
+// (doc/fluid-validation.md). The steps start from the extrapolated state
+// and reuse an earlier step's Jacobian while it reduces the residual
+// tenfold per update (Newton/Reuse Jacobian).
 
 #include <deal.II/base/quadrature_lib.h>
 
@@ -71,6 +73,8 @@ namespace
       << "subsection Initial conditions\n  set Drop radius = 0.25\n"
       << "  set Drop center = " << (axisymmetric ? "0" : "0.5") << ", 0.5\n"
       << "end\n"
+      << "subsection Newton\n  set Extrapolated initial guess = always\n"
+      << "  set Reuse Jacobian = true\nend\n"
       << "subsection Output\n  set Directory = output_static_drop\n"
       << "  set Progress = false\nend\n";
     return s.str();

@@ -5,6 +5,9 @@
 // field must fall under refinement and the liquid volume must be conserved
 // (the walls carry no flux). Only the phase field is solved. With the
 // phase-field limiter phi stays in [0, 1] and the volume is still conserved.
+// The steps start from the extrapolated state, whose updates hold v and p
+// fixed, so the cells are linearised in phi alone, and reuse an earlier
+// step's Jacobian while it reduces the residual tenfold per update.
 
 #include <deal.II/base/quadrature_lib.h>
 
@@ -54,6 +57,8 @@ namespace
          "-cos(pi*t)*sin(pi*x)^2*sin(2*pi*y); "
          "cos(pi*t)*sin(pi*y)^2*sin(2*pi*x)\n"
       << "  end\nend\n"
+      << "subsection Newton\n  set Extrapolated initial guess = always\n"
+      << "  set Reuse Jacobian = true\nend\n"
       << "subsection Output\n  set Directory = output_vortex\n"
       << "  set Progress = false\nend\n";
     return s.str();

@@ -537,6 +537,17 @@ namespace impinge
         "of the update dx, and where the difference is largest. With an "
         "exact Jacobian it falls in proportion to e down to round-off. "
         "Two residual assemblies per e and iteration.");
+      prm.declare_entry(
+        "Reuse Jacobian",
+        "false",
+        Patterns::Bool(),
+        "true: the first Newton update of a step is solved with the Jacobian "
+        "and preconditioner of the previous step when the mesh and the time "
+        "steps are unchanged and the step starts from the extrapolated "
+        "guess; if the residual is then not below the tolerance, the next "
+        "update assembles a fresh Jacobian. Saves the assembly and the "
+        "preconditioner's set-up in steps that converge in one update; the "
+        "converged state changes within the Newton tolerance.");
       prm.leave_subsection();
     }
 
@@ -557,6 +568,7 @@ namespace impinge
       extrapolate_always      = guess == "always";
       verbose                 = prm.get_bool("Verbose");
       check_jacobian          = prm.get_bool("Check Jacobian");
+      reuse_jacobian          = prm.get_bool("Reuse Jacobian");
       prm.leave_subsection();
     }
 

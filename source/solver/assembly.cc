@@ -1077,7 +1077,11 @@ namespace impinge
       with_matrix && has_fluid && prm.linear_solver.method != "direct";
 
     if (with_matrix)
-      system_matrix = 0.;
+      {
+        system_matrix                = 0.;
+        jacobian_reusable            = false;
+        direct_factorization_current = false;
+      }
     system_rhs = 0.;
     if (pressure_matrices)
       {
@@ -1134,6 +1138,13 @@ namespace impinge
       else
         reduced_slots[i] = n_free++;
     const unsigned int n_reduced_slots = n == 44 ? 26 : n == 24 ? 16 : 0;
+    // The slots of the phase field alone, for a cell on which v, u and p are
+    // all fixed (a prescribed velocity): the transport of phi.
+    std::vector<int> phi_slots(n, -1);
+    unsigned int     n_phi = 0;
+    for (unsigned int i = 0; i < n; ++i)
+      if (component[i] == Layout::phase_field)
+        phi_slots[i] = n_phi++;
 
     const bool track_loads =
       !with_matrix && (has_solid || !prm.output.force_ids.empty());
@@ -1359,18 +1370,26 @@ namespace impinge
             // (Q2/Q2/Q1/Q1: 44 DoFs per cell; all Q1: 24), dynamically
             // sized ones otherwise. A fluid cell whose displacement DoFs
             // are all fixed at zero (a fixed mesh) is linearised in the
-            // other fields only (26 or 16 slots).
+            // other fields only (26 or 16 slots), one whose v and p are
+            // fixed too in phi only (4 slots).
+            // Held at zero change: the columns of such a DoF meet only a
+            // zero increment, so they need no derivative slot.
+            const auto held = [&](const unsigned int i) {
+              const auto *entries = cm.get_constraint_entries(local_dofs[i]);
+              return entries != nullptr && entries->empty() &&
+                     !cm.is_inhomogeneously_constrained(local_dofs[i]);
+            };
             const bool fixed_mesh =
               !solid && n_free == n_reduced_slots &&
-              std::all_of(
-                u_local.begin(), u_local.end(), [&](const unsigned int i) {
-                  const auto *entries =
-                    cm.get_constraint_entries(local_dofs[i]);
-                  return entries != nullptr && entries->empty() &&
-                         !cm.is_inhomogeneously_constrained(local_dofs[i]);
-                });
+              std::all_of(u_local.begin(), u_local.end(), held);
+            // With v and p held as well only phi's columns remain.
+            bool phi_only = fixed_mesh && n_phi == 4;
+            for (unsigned int i = 0; i < n && phi_only; ++i)
+              phi_only = phi_slots[i] >= 0 || held(i);
             fixed_mesh_linearizations += fixed_mesh ? 1 : 0;
-            if (fixed_mesh && n == 44)
+            if (phi_only)
+              linearize(Sacado::Fad::SFad<double, 4>(), phi_slots.data());
+            else if (fixed_mesh && n == 44)
               linearize(Sacado::Fad::SFad<double, 26>(), reduced_slots.data());
             else if (fixed_mesh && n == 24)
               linearize(Sacado::Fad::SFad<double, 16>(), reduced_slots.data());

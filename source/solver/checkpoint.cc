@@ -224,6 +224,7 @@ namespace impinge
       a("coupling_iterations", s.coupling_iterations);
       a("max_coupling_per_step", s.max_coupling_per_step);
       a("direct_fallbacks", s.direct_fallbacks);
+      a("reused_jacobians", s.reused_jacobians);
       a("first_step_residuals", s.first_step_residuals);
       a("initial_liquid_volume", s.initial_liquid_volume);
       a("max_volume_drift", s.max_volume_drift);

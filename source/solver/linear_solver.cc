@@ -463,7 +463,12 @@ namespace impinge
   Simulator::solve_direct(BlockVector &update)
   {
     const auto &ls = prm.linear_solver;
-    copy_to_monolithic();
+    // Factors of the present matrix (a chord update) are used again.
+    const bool refactor = !direct_factorization_current ||
+                          !direct_factorization ||
+                          ls.direct_solver == "umfpack";
+    if (refactor)
+      copy_to_monolithic();
     TrilinosWrappers::MPI::Vector b(locally_owned, mpi_communicator),
       x(locally_owned, mpi_communicator);
     for (unsigned int blk = 0; blk < Layout::n_blocks; ++blk)
@@ -523,8 +528,10 @@ namespace impinge
             check(direct_factorization->SymbolicFactorization(),
                   "symbolic factorisation");
           }
-        check(direct_factorization->NumericFactorization(),
-              "numeric factorisation");
+        if (refactor)
+          check(direct_factorization->NumericFactorization(),
+                "numeric factorisation");
+        direct_factorization_current = true;
         direct_problem->SetLHS(&x.trilinos_vector());
         direct_problem->SetRHS(const_cast<Epetra_MultiVector *>(
           static_cast<const Epetra_MultiVector *>(&b.trilinos_vector())));

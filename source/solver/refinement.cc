@@ -280,9 +280,11 @@ namespace impinge
 
     preconditioner.reset();
     preconditioner_is_current = false;
+    jacobian_reusable         = false;
     rigid_body_modes.reset();
     // The solver refers to the matrix: it goes first.
     direct_factorization.reset();
+    direct_factorization_current = false;
     monolithic_matrix.clear();
   }
 } // namespace impinge

@@ -310,6 +310,8 @@ namespace impinge
                                       mpi_communicator));
     sp.compress();
     system_matrix.reinit(sp);
+    jacobian_reusable            = false;
+    direct_factorization_current = false;
     if (has_fluid)
       {
         const auto &App =
@@ -697,8 +699,11 @@ namespace impinge
   bool
   Simulator::do_time_step(const double dt)
   {
-    current_dt                = dt;
-    preconditioner_is_current = false;
+    current_dt = dt;
+    // A Jacobian that may be reused keeps its preconditioner; newton_solve
+    // renews it with the first fresh Jacobian.
+    if (!prm.newton.reuse_jacobian || !jacobian_reusable)
+      preconditioner_is_current = false;
     step_failure.clear();
     const double t_new = current_time + dt;
 
@@ -748,7 +753,8 @@ namespace impinge
         // newton_solve names a folded mesh itself.
         if (step_failure.empty())
           step_failure = "Newton did not converge";
-        current = old;
+        current           = old;
+        jacobian_reusable = false;
         return false;
       }
     if (has_fluid && prm.fluid.mesh_motion != "none")
@@ -761,8 +767,9 @@ namespace impinge
                     << " in the fluid, below <Fluid/Minimum mesh Jacobian> = "
                     << prm.fluid.minimum_mesh_jacobian;
             pcout << "  " << message.str() << std::endl;
-            step_failure = message.str();
-            current      = old;
+            step_failure      = message.str();
+            current           = old;
+            jacobian_reusable = false;
             return false;
           }
       }
@@ -819,7 +826,36 @@ namespace impinge
       return std::sqrt(Utilities::MPI::sum(sum, mpi_communicator));
     };
 
-    double residual = residual_norm();
+    // The whole system's first update with homogeneous constraints (from
+    // the extrapolated guess): either the last step's Jacobian serves
+    // (<Newton/Reuse Jacobian>), or the Jacobian's assembly also gives the
+    // residual of the guess, which then needs no assembly of its own.
+    const bool whole_system = rows == nullptr && !single_update &&
+                              !hold_solid &&
+                              &first_constraints == &newton_constraints;
+    const bool reuse_first = whole_system && prm.newton.reuse_jacobian &&
+                             jacobian_reusable && jacobian_dt[0] == dt &&
+                             jacobian_dt[1] == previous_dt;
+    const bool first_matrix_with_residual = whole_system && !reuse_first;
+    // The preconditioner of a step's first fresh Jacobian serves its later
+    // updates too; with reuse on, the one kept from an earlier step is
+    // renewed with it.
+    unsigned int fresh_jacobians   = 0;
+    const auto   assemble_jacobian = [&](const AffineConstraints<double> &c) {
+      if (prm.newton.reuse_jacobian && rows == nullptr && fresh_jacobians == 0)
+        preconditioner_is_current = false;
+      ++fresh_jacobians;
+      const double r    = assemble(true, dt, &c);
+      jacobian_reusable = rows == nullptr && !single_update && !hold_solid;
+      jacobian_dt       = {{dt, previous_dt}};
+      return r;
+    };
+    if (!reuse_first)
+      jacobian_reusable = false;
+
+    double residual = first_matrix_with_residual ?
+                        assemble_jacobian(first_constraints) :
+                        residual_norm();
     // The relative tolerance refers to the largest initial residual of the
     // run, so that a step that starts almost in equilibrium (a wave that has
     // left, a load that has stopped) does not chase round-off.
@@ -862,6 +898,10 @@ namespace impinge
       }
     // At least one update: it carries the new boundary values, which the
     // residual of the guess does not see (constrained rows are zero).
+    // A kept Jacobian (chord) serves while each of its updates reduces |R|
+    // at least tenfold: two such updates cost less than one fresh matrix and
+    // its preconditioner.
+    bool         chord             = reuse_first;
     bool         converged         = false;
     unsigned int iterations        = 0;
     double       first_update_norm = 0.;
@@ -871,7 +911,11 @@ namespace impinge
         const bool                       first = iterations == 0;
         const AffineConstraints<double> &update_constraints =
           first ? first_constraints : later_constraints;
-        assemble(true, dt, &update_constraints);
+        const double residual_before = residual;
+        if (chord)
+          ++stats.reused_jacobians;
+        else if (!(first && first_matrix_with_residual))
+          assemble_jacobian(update_constraints);
         update = 0.;
         linear_iterations += solve_linear_system(dt, update);
         update_constraints.distribute(update);
@@ -970,6 +1014,8 @@ namespace impinge
           (!first && update_norm <= np.update_tolerance * first_update_norm);
         if (!std::isfinite(residual))
           break;
+        if (chord && residual > 0.1 * residual_before)
+          chord = false;
       }
     return converged;
   }

@@ -271,6 +271,13 @@ namespace impinge
        * difference of the residual, per block: a diagnostic for a Newton
        * iteration that converges only linearly. */
       bool check_jacobian = false;
+      /** Solve the first update of a step with the Jacobian and
+       * preconditioner of the last one while the mesh and the step sizes are
+       * unchanged; a fresh Jacobian follows if that update does not reach
+       * the tolerance. In a run whose steps converge in one update this
+       * saves the assembly and the preconditioner's set-up of most steps;
+       * the converged states differ within the Newton tolerance. */
+      bool reuse_jacobian = false;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

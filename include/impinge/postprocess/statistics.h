@@ -103,6 +103,9 @@ namespace impinge
     unsigned int coupling_iterations = 0, max_coupling_per_step = 0;
     /** Newton steps solved by <Linear solver/Direct fallback>. */
     unsigned int direct_fallbacks = 0;
+    /** Newton updates solved with the Jacobian of an earlier step
+     * (<Newton/Reuse Jacobian>). */
+    unsigned int reused_jacobians = 0;
     /** Residual norms of the Newton iterations of the first step. */
     std::vector<double> first_step_residuals;
 

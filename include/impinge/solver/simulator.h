@@ -42,7 +42,7 @@ namespace impinge
    * layout it was written for and the time loop's locals. */
   struct CheckpointState
   {
-    std::string  format = "impinge-checkpoint-1";
+    std::string  format = "impinge-checkpoint-2";
     std::string  fe_name;
     unsigned int n_coarse_cells = 0;
     std::size_t  n_dofs         = 0;
@@ -477,6 +477,12 @@ namespace impinge
     // Linear solver data.
     std::unique_ptr<BlockPreconditioner> preconditioner;
     bool                                 preconditioner_is_current = false;
+    /** The system matrix holds the Jacobian of the last Newton update of
+     * the whole system on the present DoFs, assembled with the step sizes
+     * jacobian_dt (dt, previous dt): <Newton/Reuse Jacobian> may solve
+     * the next step's first update with it. */
+    bool                  jacobian_reusable = false;
+    std::array<double, 2> jacobian_dt       = {{0., 0.}};
     /** See displacement_is_fixed(); set by setup_dofs(). */
     bool displacement_fixed = false;
     /** See n_fixed_mesh_linearizations(). */
@@ -490,6 +496,9 @@ namespace impinge
      * numeric factorisation is redone. Reset with the pattern. */
     std::unique_ptr<Epetra_LinearProblem> direct_problem;
     std::unique_ptr<Amesos_BaseSolver>    direct_factorization;
+    /** direct_factorization holds the factors of the present system matrix:
+     * a chord update (<Newton/Reuse Jacobian>) solves with them again. */
+    bool direct_factorization_current = false;
     /** Schur complement pieces: 1/(mu + gamma_gd) pressure mass, 1/rho
      * pressure Laplacian (pressure-block numbering). */
     dealii::TrilinosWrappers::SparseMatrix pressure_mass, pressure_laplace;
