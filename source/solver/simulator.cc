@@ -338,27 +338,26 @@ namespace impinge
   {
     // The DoFs of the owned cells: their rows and condensed columns are
     // the ones this process puts into the sparsity pattern.
-    bool                                 fixed = true;
-    std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
-    for (const auto &cell : dofs.active_cell_iterators())
-      if (fixed && cell->is_locally_owned())
-        {
-          cell->get_dof_indices(local_dofs);
-          for (unsigned int i = 0; i < local_dofs.size(); ++i)
-            {
-              const unsigned int c = fe.system_to_component_index(i).first;
-              if (c < Layout::displacement || c >= Layout::pressure)
-                continue;
-              const auto *entries =
-                newton_constraints.get_constraint_entries(local_dofs[i]);
-              if (entries == nullptr || !entries->empty())
-                {
-                  fixed = false;
-                  break;
-                }
-            }
-        }
-    return Utilities::MPI::min(fixed ? 1 : 0, mpi_communicator) == 1;
+    const auto fixed_here = [&]() {
+      std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            cell->get_dof_indices(local_dofs);
+            for (unsigned int i = 0; i < local_dofs.size(); ++i)
+              {
+                const unsigned int c = fe.system_to_component_index(i).first;
+                if (c < Layout::displacement || c >= Layout::pressure)
+                  continue;
+                const auto *entries =
+                  newton_constraints.get_constraint_entries(local_dofs[i]);
+                if (entries == nullptr || !entries->empty())
+                  return false;
+              }
+          }
+      return true;
+    };
+    return Utilities::MPI::min(fixed_here() ? 1 : 0, mpi_communicator) == 1;
   }
 
   void
@@ -921,7 +920,14 @@ namespace impinge
         update_constraints.distribute(update);
         ++iterations;
         ++newton_iterations;
-        if (np.check_jacobian && rows == nullptr)
+        // An update that carries boundary values is not compared: its
+        // right-hand side holds their elimination, -R - J_c g, not -R.
+        if (np.check_jacobian && rows == nullptr && first &&
+            first_carries_values)
+          pcout << "      jacobian check skipped: the update carries the "
+                   "boundary values"
+                << std::endl;
+        else if (np.check_jacobian && rows == nullptr)
           check_jacobian(dt, update, update_constraints, print_largest);
 
         // Backtracking line search on |R|. On a moving fluid mesh a trial
