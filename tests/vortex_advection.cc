@@ -5,9 +5,10 @@
 // field must fall under refinement and the liquid volume must be conserved
 // (the walls carry no flux). Only the phase field is solved. With the
 // phase-field limiter phi stays in [0, 1] and the volume is still conserved.
-// The steps start from the extrapolated state, whose updates hold v and p
-// fixed, so the cells are linearised in phi alone, and reuse an earlier
-// step's Jacobian while it reduces the residual tenfold per update.
+// The steps after the first start from the extrapolated state, whose
+// updates hold v and p fixed, so the cells are linearised in phi alone, and
+// reuse an earlier step's Jacobian while it reduces the residual tenfold per
+// update.
 
 #include <deal.II/base/quadrature_lib.h>
 

@@ -541,13 +541,15 @@ namespace impinge
         "Reuse Jacobian",
         "false",
         Patterns::Bool(),
-        "true: the first Newton update of a step is solved with the Jacobian "
-        "and preconditioner of the previous step when the mesh and the time "
-        "steps are unchanged and the step starts from the extrapolated "
-        "guess; if the residual is then not below the tolerance, the next "
-        "update assembles a fresh Jacobian. Saves the assembly and the "
-        "preconditioner's set-up in steps that converge in one update; the "
-        "converged state changes within the Newton tolerance.");
+        "true: a step that starts from the extrapolated guess solves its "
+        "first update with the Jacobian and preconditioner (or direct "
+        "factors) kept from an earlier step, when the mesh and the time "
+        "steps are those it was assembled with (a chord update); the kept "
+        "matrix serves the following updates, in this step and later ones, "
+        "while each reduces |R| at least tenfold, and the first that does not "
+        "is followed by a fresh Jacobian, which is kept in turn. The "
+        "converged state changes within the Newton tolerance; a resumed run "
+        "starts with a fresh Jacobian.");
       prm.leave_subsection();
     }
 

@@ -125,6 +125,16 @@ namespace impinge
         (*this)(name + '_' + std::to_string(i), v[i]);
     }
 
+    /** Stop a read at once when the file's layout @p found is not
+     * @p expected: the entries after it follow another list. */
+    void
+    expect_format(const std::string &found, const std::string &expected) const
+    {
+      if (in != nullptr && found != expected)
+        fail("format",
+             "is '" + found + "', this version reads '" + expected + "'");
+    }
+
   private:
     /** The value of the next line, which must be named @p name. */
     std::string
@@ -254,6 +264,7 @@ namespace impinge
   {
     // The layout the mesh and the vectors were written for.
     a("format", c.format);
+    a.expect_format(c.format, CheckpointState().format);
     a("finite_element", c.fe_name);
     a("n_coarse_cells", c.n_coarse_cells);
     a("n_dofs", c.n_dofs);

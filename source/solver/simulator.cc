@@ -734,6 +734,7 @@ namespace impinge
       compute_curvature();
 
     newton_iterations   = 0;
+    chord_updates       = 0;
     linear_iterations   = 0;
     coupling_iterations = 0;
     std::vector<double> residuals;
@@ -912,7 +913,7 @@ namespace impinge
           first ? first_constraints : later_constraints;
         const double residual_before = residual;
         if (chord)
-          ++stats.reused_jacobians;
+          ++chord_updates;
         else if (!(first && first_matrix_with_residual))
           assemble_jacobian(update_constraints);
         update = 0.;
@@ -922,10 +923,12 @@ namespace impinge
         ++newton_iterations;
         // An update that carries boundary values is not compared: its
         // right-hand side holds their elimination, -R - J_c g, not -R.
-        if (np.check_jacobian && rows == nullptr && first &&
-            first_carries_values)
-          pcout << "      jacobian check skipped: the update carries the "
-                   "boundary values"
+        if (np.check_jacobian && rows == nullptr &&
+            (chord || (first && first_carries_values)))
+          pcout << "      jacobian check skipped: "
+                << (chord ? "a chord update, with the Jacobian of an earlier "
+                            "step" :
+                            "the update carries the boundary values")
                 << std::endl;
         else if (np.check_jacobian && rows == nullptr)
           check_jacobian(dt, update, update_constraints, print_largest);
@@ -1351,6 +1354,7 @@ namespace impinge
             }
           ++stats.steps;
           stats.newton_iterations += newton_iterations;
+          stats.reused_jacobians += chord_updates;
           stats.linear_iterations += linear_iterations;
           stats.max_newton_per_step =
             std::max(stats.max_newton_per_step, newton_iterations);

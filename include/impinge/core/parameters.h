@@ -271,12 +271,13 @@ namespace impinge
        * difference of the residual, per block: a diagnostic for a Newton
        * iteration that converges only linearly. */
       bool check_jacobian = false;
-      /** Solve the first update of a step with the Jacobian and
-       * preconditioner of the last one while the mesh and the step sizes are
-       * unchanged; a fresh Jacobian follows if that update does not reach
-       * the tolerance. In a run whose steps converge in one update this
-       * saves the assembly and the preconditioner's set-up of most steps;
-       * the converged states differ within the Newton tolerance. */
+      /** Chord updates: solve a step's first update with the Jacobian and
+       * preconditioner (or direct factors) kept from an earlier step while
+       * the mesh and the step sizes are those it was assembled with, and go
+       * on with it while each update reduces |R| tenfold; then a fresh
+       * Jacobian, kept in turn. In runs whose steps converge in one or two
+       * updates this saves most assemblies and preconditioner set-ups; the
+       * converged states differ within the Newton tolerance. */
       bool reuse_jacobian = false;
 
       static void

@@ -580,6 +580,7 @@ namespace impinge
 
     // Per-step counters.
     unsigned int newton_iterations  = 0;
+    unsigned int chord_updates      = 0;  ///< of them with a kept Jacobian
     double       reference_residual = 0.; ///< largest initial |R| so far
     std::chrono::steady_clock::time_point run_start;
     double       run_start_time = 0.; ///< current_time when run() started [s]
