@@ -850,9 +850,6 @@ namespace impinge
       jacobian_dt       = {{dt, previous_dt}};
       return r;
     };
-    if (!reuse_first)
-      jacobian_reusable = false;
-
     double residual = first_matrix_with_residual ?
                         assemble_jacobian(first_constraints) :
                         residual_norm();
