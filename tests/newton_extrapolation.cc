@@ -24,21 +24,13 @@
 
 using namespace dealii;
 using namespace impinge;
-using impinge_tests::agree;
 using impinge_tests::check;
 
 namespace
 {
-  struct Result
-  {
-    RunStatistics       stats;
-    std::vector<double> points;
-    double              time = 0.;
-  };
-
   /** @p scheme: BDF2 or backward Euler (theta = 1); @p guess: the value
    * of <Newton/Extrapolated initial guess>. */
-  Result
+  impinge_tests::DropRun
   run(const bool bdf2, const std::string &guess)
   {
     const bool         extrapolate = guess != "false";
@@ -49,17 +41,11 @@ namespace
          << "subsection Mesh refinement\n  set Refinement interval = 2\nend\n"
          << "subsection Linear solver\n  set Method = direct\nend\n"
          << "subsection Newton\n  set Extrapolated initial guess = " << guess
-         << "\nend\n"
-         << "subsection Output\n  set Directory = "
-         << (bdf2 ? "bdf2_" : "theta_")
-         << (extrapolate ? "extrapolated" : "last_level") << "\n"
-         << "  set Progress = false\n"
-         << "  set Points = 0.1, 0; 0.2, 0.3; 0.05, 0.45; 0.3, 0.1; "
-            "0.6, 0.6; 0.9, 0.9; 0.4, -0.1; 0.15, -0.35; 0.8, -0.45\nend\n";
-    return impinge_tests::run_drop_on_soft_substrate(
-      rest.str(), [](const Simulator &sim) {
-        return Result{sim.statistics(), sim.point_values(), sim.time()};
-      });
+         << "\nend\n";
+    return impinge_tests::run_drop_with_points(
+      rest.str(),
+      std::string(bdf2 ? "bdf2_" : "theta_") +
+        (extrapolate ? "extrapolated" : "last_level"));
   }
 } // namespace
 
@@ -72,29 +58,12 @@ main(int argc, char **argv)
 
   for (const bool bdf2 : {true, false})
     {
-      const Result a = run(bdf2, bdf2 ? "true" : "always"),
-                   b = run(bdf2, "false");
-
-      const auto points = impinge_tests::largest_difference(a.points, b.points);
-      const auto &la = a.stats.last, &lb = b.stats.last;
-
+      const auto a = run(bdf2, bdf2 ? "true" : "always"),
+                 b = run(bdf2, "false");
       out << (bdf2 ? "BDF2, guess = true" : "backward Euler, guess = always")
-          << '\n'
-          << "both runs: " << a.stats.steps << " and " << b.stats.steps
-          << " steps to t = " << a.time << " and " << b.time << " s\n"
-          << "liquid volume " << lb.liquid_volume
-          << " m^3, solid kinetic energy " << lb.kinetic_energy << " J\n"
-          << "u, v, p at the nine points agree to 1e-6 of their scale: "
-          << check(points.within(1e-6)) << '\n'
-          << "liquid volume agrees to 1e-6: "
-          << check(agree(
-               la.liquid_volume, lb.liquid_volume, lb.liquid_volume, 1e-6))
-          << '\n'
-          << "solid kinetic energy agrees to 1e-6: "
-          << check(agree(
-               la.kinetic_energy, lb.kinetic_energy, lb.kinetic_energy, 1e-6))
-          << '\n'
-          << "fewer Newton iterations from the extrapolated guess: "
+          << '\n';
+      const auto points = impinge_tests::compare_drop_runs(out, a, b);
+      out << "fewer Newton iterations from the extrapolated guess: "
           << check(a.stats.newton_iterations < b.stats.newton_iterations)
           << '\n';
       // The counts themselves depend on round-off near the tolerance; they

@@ -173,6 +173,56 @@ namespace impinge_tests
   {
     return ok ? "yes" : "NO";
   }
+
+  /** What the tests that compare two Newton paths read off a run of the
+   * drop on the soft substrate. */
+  struct DropRun
+  {
+    impinge::RunStatistics stats;
+    std::vector<double>    points;
+    double                 time = 0.;
+  };
+
+  /** Run run_drop_on_soft_substrate() with @p rest, output into
+   * @p directory, and u, v, p at nine points in the drop, the gas and the
+   * substrate. */
+  inline DropRun
+  run_drop_with_points(const std::string &rest, const std::string &directory)
+  {
+    return run_drop_on_soft_substrate(
+      rest + "subsection Output\n  set Directory = " + directory +
+        "\n  set Progress = false\n"
+        "  set Points = 0.1, 0; 0.2, 0.3; 0.05, 0.45; 0.3, 0.1; "
+        "0.6, 0.6; 0.9, 0.9; 0.4, -0.1; 0.15, -0.35; 0.8, -0.45\nend\n",
+      [](const impinge::Simulator &sim) {
+        return DropRun{sim.statistics(), sim.point_values(), sim.time()};
+      });
+  }
+
+  /** Print that runs @p a and @p b took the same steps and that their point
+   * values, liquid volume and solid kinetic energy agree to 1e-6 of their
+   * scale; returns the point difference. */
+  inline PointDifference
+  compare_drop_runs(std::ostream &out, const DropRun &a, const DropRun &b)
+  {
+    const auto  points = largest_difference(a.points, b.points);
+    const auto &la = a.stats.last, &lb = b.stats.last;
+    out << "both runs: " << a.stats.steps << " and " << b.stats.steps
+        << " steps to t = " << a.time << " and " << b.time << " s\n"
+        << "liquid volume " << lb.liquid_volume << " m^3, solid kinetic energy "
+        << lb.kinetic_energy << " J\n"
+        << "u, v, p at the nine points agree to 1e-6 of their scale: "
+        << check(points.within(1e-6)) << '\n'
+        << "liquid volume agrees to 1e-6: "
+        << check(
+             agree(la.liquid_volume, lb.liquid_volume, lb.liquid_volume, 1e-6))
+        << '\n'
+        << "solid kinetic energy agrees to 1e-6: "
+        << check(agree(
+             la.kinetic_energy, lb.kinetic_energy, lb.kinetic_energy, 1e-6))
+        << '\n';
+    return points;
+  }
 } // namespace impinge_tests
 
 #endif

@@ -550,6 +550,17 @@ namespace impinge
         "is followed by a fresh Jacobian, which is kept in turn. The "
         "converged state changes within the Newton tolerance; a resumed run "
         "starts with a fresh Jacobian.");
+      prm.declare_entry(
+        "Reuse Jacobian within step",
+        "false",
+        Patterns::Bool(),
+        "true: within a step, once an update solved with a fresh Jacobian "
+        "has reduced |R| at least tenfold, the next update is solved with the "
+        "same Jacobian and preconditioner (or direct factors), a chord update; "
+        "it serves while each update reduces |R| tenfold, then a fresh "
+        "Jacobian is assembled. Needs no equal step sizes, so it applies to "
+        "CFL-controlled runs. The converged state changes within the Newton "
+        "tolerance.");
       prm.leave_subsection();
     }
 
@@ -561,16 +572,17 @@ namespace impinge
         prm.get_double("Relative residual tolerance");
       absolute_residual_tolerance =
         prm.get_double("Absolute residual tolerance");
-      update_tolerance        = prm.get_double("Update tolerance");
-      max_iterations          = prm.get_integer("Maximum iterations");
-      line_search             = prm.get_bool("Line search");
-      max_line_search_steps   = prm.get_integer("Maximum line search steps");
-      const std::string guess = prm.get("Extrapolated initial guess");
-      extrapolate             = guess != "false";
-      extrapolate_always      = guess == "always";
-      verbose                 = prm.get_bool("Verbose");
-      check_jacobian          = prm.get_bool("Check Jacobian");
-      reuse_jacobian          = prm.get_bool("Reuse Jacobian");
+      update_tolerance           = prm.get_double("Update tolerance");
+      max_iterations             = prm.get_integer("Maximum iterations");
+      line_search                = prm.get_bool("Line search");
+      max_line_search_steps      = prm.get_integer("Maximum line search steps");
+      const std::string guess    = prm.get("Extrapolated initial guess");
+      extrapolate                = guess != "false";
+      extrapolate_always         = guess == "always";
+      verbose                    = prm.get_bool("Verbose");
+      check_jacobian             = prm.get_bool("Check Jacobian");
+      reuse_jacobian             = prm.get_bool("Reuse Jacobian");
+      reuse_jacobian_within_step = prm.get_bool("Reuse Jacobian within step");
       prm.leave_subsection();
     }
 

@@ -836,7 +836,7 @@ namespace impinge
             << " Newton steps solved by the direct fallback";
     if (s.reused_jacobians > 0)
       pcout << "\n  " << s.reused_jacobians
-            << " Newton updates solved with the Jacobian of an earlier step";
+            << " chord updates (Newton updates solved with a kept Jacobian)";
     if (s.coupling_iterations > 0)
       pcout << "\n  partitioned coupling: " << s.coupling_iterations
             << " fluid-solid iterations (max " << s.max_coupling_per_step

@@ -840,14 +840,18 @@ namespace impinge
     // The preconditioner of a step's first fresh Jacobian serves its later
     // updates too; with reuse on, the one kept from an earlier step is
     // renewed with it.
-    unsigned int fresh_jacobians   = 0;
-    const auto   assemble_jacobian = [&](const AffineConstraints<double> &c) {
+    unsigned int fresh_jacobians = 0;
+    // The constraints of the last fresh Jacobian: a chord update within the
+    // step needs the matrix condensed with its own constraints.
+    const AffineConstraints<double> *matrix_constraints = nullptr;
+    const auto assemble_jacobian = [&](const AffineConstraints<double> &c) {
       if (prm.newton.reuse_jacobian && rows == nullptr && fresh_jacobians == 0)
         preconditioner_is_current = false;
       ++fresh_jacobians;
-      const double r    = assemble(true, dt, &c);
-      jacobian_reusable = rows == nullptr && !single_update && !hold_solid;
-      jacobian_dt       = {{dt, previous_dt}};
+      matrix_constraints = &c;
+      const double r     = assemble(true, dt, &c);
+      jacobian_reusable  = rows == nullptr && !single_update && !hold_solid;
+      jacobian_dt        = {{dt, previous_dt}};
       return r;
     };
     double residual = first_matrix_with_residual ?
@@ -923,8 +927,7 @@ namespace impinge
         if (np.check_jacobian && rows == nullptr &&
             (chord || (first && first_carries_values)))
           pcout << "      jacobian check skipped: "
-                << (chord ? "a chord update, with the Jacobian of an earlier "
-                            "step" :
+                << (chord ? "a chord update, with a kept Jacobian" :
                             "the update carries the boundary values")
                 << std::endl;
         else if (np.check_jacobian && rows == nullptr)
@@ -1022,6 +1025,11 @@ namespace impinge
           break;
         if (chord && residual > 0.1 * residual_before)
           chord = false;
+        else if (!chord && prm.newton.reuse_jacobian_within_step &&
+                 rows == nullptr && !single_update &&
+                 matrix_constraints == &later_constraints &&
+                 residual <= 0.1 * residual_before)
+          chord = true;
       }
     return converged;
   }

@@ -279,6 +279,14 @@ namespace impinge
        * updates this saves most assemblies and preconditioner set-ups; the
        * converged states differ within the Newton tolerance. */
       bool reuse_jacobian = false;
+      /** Chord updates within a step: after a fresh Jacobian's update has
+       * reduced |R| tenfold, the next update of the same step is solved with
+       * that Jacobian and its preconditioner (or direct factors), and so on
+       * while each reduces |R| tenfold. Unlike #reuse_jacobian this needs no
+       * equal step sizes, so CFL-controlled runs use it: from the
+       * extrapolated guess the second update of a step then costs a linear
+       * solve and a residual, not a Jacobian. */
+      bool reuse_jacobian_within_step = false;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

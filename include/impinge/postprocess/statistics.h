@@ -103,8 +103,9 @@ namespace impinge
     unsigned int coupling_iterations = 0, max_coupling_per_step = 0;
     /** Newton steps solved by <Linear solver/Direct fallback>. */
     unsigned int direct_fallbacks = 0;
-    /** Newton updates solved with the Jacobian of an earlier step
-     * (<Newton/Reuse Jacobian>). */
+    /** Chord updates: Newton updates solved with a kept Jacobian, of an
+     * earlier step (<Newton/Reuse Jacobian>) or of an earlier update of the
+     * same step (<Newton/Reuse Jacobian within step>). */
     unsigned int reused_jacobians = 0;
     /** Residual norms of the Newton iterations of the first step. */
     std::vector<double> first_step_residuals;
