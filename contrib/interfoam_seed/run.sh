@@ -47,4 +47,4 @@ end=$(date +%s.%N)
 steps=$(grep -c "^Time = " log.interFoam)
 cells=$(grep -m1 "nCells:" log.blockMesh | awk '{print $2}')
 echo "interFoam: cell size $size m, $cells cells, $ranks ranks, $steps steps," \
-  "wall time $(echo "$end - $start" | bc) s"
+  "wall time $(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.1f", b - a }') s"
