@@ -642,6 +642,19 @@ namespace impinge
         "the interface columns one way); nonsymmetric keeps the iterations of "
         "the droplet cases flat under refinement (doc/solver.md).");
       prm.declare_entry(
+        "Keep preconditioner",
+        "false",
+        Patterns::Bool(),
+        "true: the block preconditioner set up in one step also serves the "
+        "following steps while the mesh is unchanged and the time step is "
+        "within 10 % of the one it was set up with; a solve with it may take "
+        "1.5 times (plus 2) the iterations of its first solve, and one that "
+        "needs more is done again with a new preconditioner. After "
+        "refinement, a failed step and on resuming it is set up anew. Only "
+        "the preconditioner is kept: each Newton update still solves with "
+        "the present Jacobian, so the converged state is unchanged within "
+        "the linear and Newton tolerances. Iterative methods only.");
+      prm.declare_entry(
         "Displacement coupling",
         "full",
         Patterns::Selection("triangular|full"),
@@ -673,6 +686,7 @@ namespace impinge
       fluid_velocity_preconditioner = prm.get("Fluid velocity preconditioner");
       displacement_amg              = prm.get("Displacement AMG");
       direct_fallback               = prm.get_bool("Direct fallback");
+      keep_preconditioner           = prm.get_bool("Keep preconditioner");
       displacement_coupling         = prm.get("Displacement coupling");
       prm.leave_subsection();
     }

@@ -790,17 +790,15 @@ namespace impinge
   }
 
   void
-  Simulator::print_progress(const double wall_seconds) const
+  Simulator::print_progress(const double wall_seconds,
+                            const double mean_wall_seconds) const
   {
     if (!prm.output.progress)
       return;
-    const double elapsed = std::chrono::duration<double>(
-                             std::chrono::steady_clock::now() - run_start)
-                             .count();
-    // Simulated time since this run started (a resumed run starts late).
-    const double simulated = current_time - run_start_time;
-    const double left      = elapsed / std::max(simulated, 1e-300) *
-                        std::max(0., prm.time_stepping.end_time - current_time);
+    const double left =
+      mean_wall_seconds *
+      std::ceil(std::max(0., prm.time_stepping.end_time - current_time) /
+                std::max(current_dt, 1e-300));
     pcout << "step " << std::setw(5) << step_number << "  t* " << std::setw(10)
           << std::setprecision(4) << prm.t_star(current_time) << "  dt "
           << sci(current_dt, 2);
@@ -837,6 +835,9 @@ namespace impinge
     if (s.reused_jacobians > 0)
       pcout << "\n  " << s.reused_jacobians
             << " chord updates (Newton updates solved with a kept Jacobian)";
+    if (s.kept_preconditioners > 0)
+      pcout << "\n  " << s.kept_preconditioners
+            << " steps solved with the preconditioner of an earlier step";
     if (s.coupling_iterations > 0)
       pcout << "\n  partitioned coupling: " << s.coupling_iterations
             << " fluid-solid iterations (max " << s.max_coupling_per_step

@@ -235,6 +235,7 @@ namespace impinge
       a("max_coupling_per_step", s.max_coupling_per_step);
       a("direct_fallbacks", s.direct_fallbacks);
       a("reused_jacobians", s.reused_jacobians);
+      a("kept_preconditioners", s.kept_preconditioners);
       a("first_step_residuals", s.first_step_residuals);
       a("initial_liquid_volume", s.initial_liquid_volume);
       a("max_volume_drift", s.max_volume_drift);

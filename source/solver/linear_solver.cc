@@ -606,6 +606,10 @@ namespace impinge
           ls.displacement_coupling == "full" && prm.fluid.mesh_motion != "none",
           all_constrained);
         preconditioner_is_current = true;
+        preconditioner_dt         = dt;
+        preconditioner_keepable   = step_is_whole_system;
+        preconditioner_new        = true;
+        preconditioner_on_trial   = false;
       }
 
     // Inexact Newton: no need to solve below a tenth of the residual at
@@ -615,7 +619,16 @@ namespace impinge
     const double newton_target =
       std::max(prm.newton.absolute_residual_tolerance,
                prm.newton.relative_residual_tolerance * reference_residual);
-    SolverControl control(ls.max_iterations,
+    // A preconditioner kept from an earlier step (<Keep preconditioner>)
+    // gets 1.5 times (plus 2) the iterations of its own first solve: when
+    // that does not suffice the matrices have moved away from it, and the
+    // update is solved again with a new one.
+    const bool         on_trial = preconditioner_on_trial;
+    const unsigned int limit =
+      on_trial ? std::min(ls.max_iterations,
+                          3 * preconditioner_first_iterations / 2 + 2) :
+                 ls.max_iterations;
+    SolverControl control(limit,
                           std::max(ls.relative_tolerance * system_rhs.l2_norm(),
                                    0.1 * newton_target),
                           false,
@@ -644,6 +657,14 @@ namespace impinge
       }
     catch (SolverControl::NoConvergence &e)
       {
+        if (on_trial)
+          {
+            preconditioner_on_trial   = false;
+            preconditioner_is_current = false;
+            kept_preconditioner       = false;
+            update                    = 0.;
+            return control.last_step() + solve_linear_system(dt, update);
+          }
         pcout << "  warning: the linear solver stopped after " << e.last_step
               << " iterations at residual " << e.last_residual
               << " (<Linear solver/Maximum iterations>)";
@@ -658,6 +679,9 @@ namespace impinge
         else
           pcout << std::endl;
       }
+    if (preconditioner_new)
+      preconditioner_first_iterations = control.last_step();
+    preconditioner_new = false;
     return control.last_step();
   }
 } // namespace impinge

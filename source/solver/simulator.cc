@@ -696,13 +696,18 @@ namespace impinge
   }
 
   bool
+  Simulator::preconditioner_serves(const double dt) const
+  {
+    return prm.linear_solver.keep_preconditioner &&
+           prm.linear_solver.method != "direct" && preconditioner &&
+           preconditioner_is_current && preconditioner_keepable &&
+           std::abs(dt - preconditioner_dt) <= 0.1 * preconditioner_dt;
+  }
+
+  bool
   Simulator::do_time_step(const double dt)
   {
     current_dt = dt;
-    // A Jacobian that may be reused keeps its preconditioner; newton_solve
-    // renews it with the first fresh Jacobian.
-    if (!prm.newton.reuse_jacobian || !jacobian_reusable)
-      preconditioner_is_current = false;
     step_failure.clear();
     const double t_new = current_time + dt;
 
@@ -716,7 +721,16 @@ namespace impinge
     make_constraints(t_new, current_time);
     const bool partitioned = prm.physics.coupling == "partitioned" &&
                              has_fluid && has_solid && !hold_solid;
-    const bool extrapolate = prm.newton.extrapolate && !partitioned &&
+    // A Jacobian that may be reused keeps its preconditioner (newton_solve
+    // renews it with the first fresh Jacobian), and so does a step that
+    // the last steps' preconditioner may serve.
+    step_is_whole_system = !partitioned && !hold_solid && !single_update;
+    kept_preconditioner  = step_is_whole_system && preconditioner_serves(dt);
+    if ((!prm.newton.reuse_jacobian || !jacobian_reusable) &&
+        !kept_preconditioner)
+      preconditioner_is_current = false;
+    preconditioner_on_trial = kept_preconditioner;
+    const bool extrapolate  = prm.newton.extrapolate && !partitioned &&
                              keeps_history() && previous_dt > 0.;
     if (extrapolate)
       {
@@ -845,7 +859,8 @@ namespace impinge
     // step needs the matrix condensed with its own constraints.
     const AffineConstraints<double> *matrix_constraints = nullptr;
     const auto assemble_jacobian = [&](const AffineConstraints<double> &c) {
-      if (prm.newton.reuse_jacobian && rows == nullptr && fresh_jacobians == 0)
+      if (prm.newton.reuse_jacobian && rows == nullptr &&
+          fresh_jacobians == 0 && !preconditioner_serves(dt))
         preconditioner_is_current = false;
       ++fresh_jacobians;
       matrix_constraints = &c;
@@ -1236,9 +1251,8 @@ namespace impinge
     if (!is_set_up)
       setup();
 
-    const auto &ts           = prm.time_stepping;
-    run_start                = std::chrono::steady_clock::now();
-    run_start_time           = current_time;
+    const auto  &ts          = prm.time_stepping;
+    double       mean_wall   = 0.; // [s] per step, for the progress line
     const bool   cfl_control = ts.cfl > 0. && has_fluid;
     double       dt;
     unsigned int successful_since_cut = 0;
@@ -1360,6 +1374,8 @@ namespace impinge
           ++stats.steps;
           stats.newton_iterations += newton_iterations;
           stats.reused_jacobians += chord_updates;
+          if (kept_preconditioner)
+            ++stats.kept_preconditioners;
           stats.linear_iterations += linear_iterations;
           stats.max_newton_per_step =
             std::max(stats.max_newton_per_step, newton_iterations);
@@ -1393,7 +1409,9 @@ namespace impinge
         const double wall = std::chrono::duration<double>(
                               std::chrono::steady_clock::now() - wall_start)
                               .count();
-        print_progress(wall);
+        // A running mean over about ten steps: refinement steps cost more.
+        mean_wall = mean_wall > 0. ? 0.9 * mean_wall + 0.1 * wall : wall;
+        print_progress(wall, mean_wall);
       }
     if (checkpoint_interval > 0 && last_checkpoint != step_number)
       write_checkpoint(dt, successful_since_cut);

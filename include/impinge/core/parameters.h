@@ -321,6 +321,12 @@ namespace impinge
       /** Solve a Newton step with the direct solver when the Krylov method
        * reaches its iteration limit. */
       bool direct_fallback = false;
+      /** Keep the block preconditioner of one step for the next steps on
+       * the same mesh: its set-up (the AMG hierarchies, above all the
+       * displacement one) costs as much as the Jacobian, while the
+       * matrices it approximates change little from step to step
+       * (Simulator::preconditioner_serves() has the rules). */
+      bool keep_preconditioner = false;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

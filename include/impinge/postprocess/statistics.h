@@ -107,6 +107,9 @@ namespace impinge
      * earlier step (<Newton/Reuse Jacobian>) or of an earlier update of the
      * same step (<Newton/Reuse Jacobian within step>). */
     unsigned int reused_jacobians = 0;
+    /** Steps solved with the preconditioner of an earlier step
+     * (<Linear solver/Keep preconditioner>). */
+    unsigned int kept_preconditioners = 0;
     /** Residual norms of the Newton iterations of the first step. */
     std::vector<double> first_step_residuals;
 

@@ -42,7 +42,7 @@ namespace impinge
    * layout it was written for and the time loop's locals. */
   struct CheckpointState
   {
-    std::string  format = "impinge-checkpoint-2";
+    std::string  format = "impinge-checkpoint-3";
     std::string  fe_name;
     unsigned int n_coarse_cells = 0;
     std::size_t  n_dofs         = 0;
@@ -436,8 +436,14 @@ namespace impinge
     /** Wall and axis profiles at t* = @p t_star. */
     void
     write_profiles(double t_star) const;
+    /** The progress line of a step. The wall time left is the steps left
+     * at the present step size times @p mean_wall_seconds, a running mean
+     * of the wall time per step: with CFL-controlled steps the step size
+     * falls by ten near the impact, and the rate per simulated second of
+     * the run so far then underestimates the rest threefold. */
     void
-    print_progress(double wall_seconds_this_step) const;
+    print_progress(double wall_seconds_this_step,
+                   double mean_wall_seconds) const;
 
     const Parameters::All      &prm;
     MPI_Comm                    mpi_communicator;
@@ -477,6 +483,30 @@ namespace impinge
     // Linear solver data.
     std::unique_ptr<BlockPreconditioner> preconditioner;
     bool                                 preconditioner_is_current = false;
+    /** The step size the preconditioner was set up with and whether that
+     * was in a step of the whole system (not a sub-problem), for
+     * preconditioner_serves(); the FGMRES iterations of its first solve,
+     * which bound those of a solve with it in a later step
+     * (preconditioner_on_trial). */
+    double       preconditioner_dt               = 0.;
+    bool         preconditioner_keepable         = false;
+    unsigned int preconditioner_first_iterations = 0;
+    bool         preconditioner_new              = false;
+    bool         preconditioner_on_trial         = false;
+    bool         step_is_whole_system            = false;
+    /** Whether this step started with the preconditioner of an earlier
+     * step, for the run's statistics. */
+    bool kept_preconditioner = false;
+    /** <Linear solver/Keep preconditioner>: may the preconditioner set up
+     * in an earlier step on this mesh serve a step of size dt? Yes while
+     * it was set up for the whole system and dt is within 10 % of its
+     * step size (its Schur complements carry dt). It is then on trial: a
+     * moving interface or a changing load slowly makes it a worse
+     * approximation, so a solve with it may take at most 1.5 times (plus
+     * 2) the iterations of its own first solve, and one that needs more
+     * is done again with a new preconditioner. */
+    bool
+    preconditioner_serves(double dt) const;
     /** The system matrix holds the Jacobian of the last Newton update of
      * the whole system on the present DoFs, assembled with the step sizes
      * jacobian_dt (dt, previous dt): <Newton/Reuse Jacobian> may solve
@@ -582,9 +612,7 @@ namespace impinge
     unsigned int newton_iterations  = 0;
     unsigned int chord_updates      = 0;  ///< of them with a kept Jacobian
     double       reference_residual = 0.; ///< largest initial |R| so far
-    std::chrono::steady_clock::time_point run_start;
-    double       run_start_time = 0.; ///< current_time when run() started [s]
-    unsigned int linear_iterations = 0;
+    unsigned int linear_iterations  = 0;
     /** Fluid-solid iterations of the step (partitioned coupling). */
     unsigned int coupling_iterations = 0;
   };
