@@ -17,7 +17,6 @@
 #include <impinge/solver/simulator.h>
 
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "tests.h"
@@ -31,19 +30,13 @@ namespace
   impinge_tests::DropRun
   run(const bool keep)
   {
-    std::ostringstream rest;
-    rest << "subsection Time stepping\n  set Scheme = theta\n"
-         << "  set Theta = 1\n  set CFL number = 0.25\n"
-         << "  set Maximum time step = 0.02\n  set End time = 0.1\nend\n"
-         << "subsection Mesh refinement\n  set Refinement interval = 3\nend\n"
-         << "subsection Linear solver\n  set Method = fgmres\n"
-         << "  set Relative tolerance = 1e-8\n"
-         << "  set Keep preconditioner = " << (keep ? "true" : "false")
-         << "\nend\n"
-         << "subsection Newton\n  set Extrapolated initial guess = always\n"
-         << "  set Reuse Jacobian within step = true\nend\n";
-    return impinge_tests::run_drop_with_points(rest.str(),
-                                               keep ? "kept" : "renewed");
+    const std::string option =
+      std::string("subsection Linear solver\n  set Keep preconditioner = ") +
+      (keep ? "true" : "false") +
+      "\nend\n"
+      "subsection Newton\n  set Reuse Jacobian within step = true\nend\n";
+    return impinge_tests::run_drop_with_points(
+      impinge_tests::cfl_drop_settings(3) + option, keep ? "kept" : "renewed");
   }
 } // namespace
 

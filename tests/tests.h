@@ -183,6 +183,26 @@ namespace impinge_tests
     double                 time = 0.;
   };
 
+  /** The settings under which the Newton-path tests compare an option on
+   * and off: backward Euler from the extrapolated guess, CFL-controlled
+   * steps (no two of the same size) to t = 0.1 s, FGMRES under the block
+   * preconditioner to 1e-8, the mesh adapted every @p interval steps. The
+   * option under test follows in subsection entries of its own. */
+  inline std::string
+  cfl_drop_settings(const unsigned int interval)
+  {
+    return "subsection Time stepping\n  set Scheme = theta\n"
+           "  set Theta = 1\n  set CFL number = 0.25\n"
+           "  set Maximum time step = 0.02\n  set End time = 0.1\nend\n"
+           "subsection Mesh refinement\n  set Refinement interval = " +
+           std::to_string(interval) +
+           "\nend\n"
+           "subsection Linear solver\n  set Method = fgmres\n"
+           "  set Relative tolerance = 1e-8\nend\n"
+           "subsection Newton\n  set Extrapolated initial guess = always\n"
+           "end\n";
+  }
+
   /** Run run_drop_on_soft_substrate() with @p rest, output into
    * @p directory, and u, v, p at nine points in the drop, the gas and the
    * substrate. */

@@ -494,8 +494,8 @@ namespace impinge
     bool         preconditioner_new              = false;
     bool         preconditioner_on_trial         = false;
     bool         step_is_whole_system            = false;
-    /** Whether this step started with the preconditioner of an earlier
-     * step, for the run's statistics. */
+    /** Whether this step is solved with the preconditioner of an earlier
+     * step (cleared when a solve renews it), for the run's statistics. */
     bool kept_preconditioner = false;
     /** <Linear solver/Keep preconditioner>: may the preconditioner set up
      * in an earlier step on this mesh serve a step of size dt? Yes while
