@@ -609,7 +609,7 @@ namespace impinge
         preconditioner_dt         = dt;
         preconditioner_keepable   = step_is_whole_system;
         preconditioner_new        = true;
-        preconditioner_on_trial   = false;
+        kept_preconditioner       = false;
       }
 
     // Inexact Newton: no need to solve below a tenth of the residual at
@@ -623,7 +623,7 @@ namespace impinge
     // gets 1.5 times (plus 2) the iterations of its own first solve: when
     // that does not suffice the matrices have moved away from it, and the
     // update is solved again with a new one.
-    const bool         on_trial = preconditioner_on_trial;
+    const bool         on_trial = kept_preconditioner;
     const unsigned int limit =
       on_trial ? std::min(ls.max_iterations,
                           3 * preconditioner_first_iterations / 2 + 2) :
@@ -659,7 +659,6 @@ namespace impinge
       {
         if (on_trial)
           {
-            preconditioner_on_trial   = false;
             preconditioner_is_current = false;
             kept_preconditioner       = false;
             update                    = 0.;

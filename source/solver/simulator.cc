@@ -729,8 +729,7 @@ namespace impinge
     if ((!prm.newton.reuse_jacobian || !jacobian_reusable) &&
         !kept_preconditioner)
       preconditioner_is_current = false;
-    preconditioner_on_trial = kept_preconditioner;
-    const bool extrapolate  = prm.newton.extrapolate && !partitioned &&
+    const bool extrapolate = prm.newton.extrapolate && !partitioned &&
                              keeps_history() && previous_dt > 0.;
     if (extrapolate)
       {

@@ -487,15 +487,15 @@ namespace impinge
      * was in a step of the whole system (not a sub-problem), for
      * preconditioner_serves(); the FGMRES iterations of its first solve,
      * which bound those of a solve with it in a later step
-     * (preconditioner_on_trial). */
+     * (kept_preconditioner). */
     double       preconditioner_dt               = 0.;
     bool         preconditioner_keepable         = false;
     unsigned int preconditioner_first_iterations = 0;
     bool         preconditioner_new              = false;
-    bool         preconditioner_on_trial         = false;
     bool         step_is_whole_system            = false;
     /** Whether this step is solved with the preconditioner of an earlier
-     * step (cleared when a solve renews it), for the run's statistics. */
+     * step, which is then on trial (cleared when a solve renews it); the
+     * run's statistics count these steps. */
     bool kept_preconditioner = false;
     /** <Linear solver/Keep preconditioner>: may the preconditioner set up
      * in an earlier step on this mesh serve a step of size dt? Yes while
