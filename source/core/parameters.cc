@@ -1326,6 +1326,15 @@ namespace impinge
                         "Smallest det F of the mesh motion accepted in the "
                         "fluid [-]; a step that goes below is retried with "
                         "half the time step (a cell about to invert).");
+      prm.declare_entry(
+        "Mesh motion region",
+        "",
+        Patterns::Anything(),
+        "With <Mesh motion> = harmonic: the box 'x0, y0, x1, y1' of the "
+        "reference configuration [m] in which the fluid mesh moves; outside "
+        "it the fluid displacement is held at zero, and those cells are "
+        "linearised without displacement columns. The box must hold the "
+        "fluid-solid interface. Empty: the whole fluid region moves.");
       prm.enter_subsection("Mesh displacement");
       VectorFunction::declare_parameters(prm, "0; 0");
       prm.leave_subsection();
@@ -1367,6 +1376,7 @@ namespace impinge
       backflow                   = prm.get_double("Backflow");
       mesh_motion                = prm.get("Mesh motion");
       minimum_mesh_jacobian      = prm.get_double("Minimum mesh Jacobian");
+      const std::string region   = prm.get("Mesh motion region");
       mesh_size_exponent         = prm.get_double("Mesh size exponent");
       mesh_jacobian_exponent     = prm.get_double("Mesh Jacobian exponent");
       mesh_stretch_exponent      = prm.get_double("Mesh stretch exponent");
@@ -1377,6 +1387,35 @@ namespace impinge
       prescribed_velocity = prm.get_bool("Prescribed velocity");
       inflow_phase_field  = prm.get_double("Inflow phase field");
       prm.leave_subsection();
+      mesh_motion_region.reset();
+      if (!Utilities::trim(region).empty())
+        {
+          const auto          v = Utilities::split_string_list(region, ',');
+          std::vector<double> c;
+          try
+            {
+              for (const auto &e : v)
+                c.push_back(Utilities::string_to_double(e));
+            }
+          catch (...)
+            {
+              input_error("Fluid/Mesh motion region",
+                          "holds a value that is not a number: '" + region +
+                            "'.");
+            }
+          if (c.size() != 4)
+            input_error("Fluid/Mesh motion region",
+                        "must be a box 'x0, y0, x1, y1', not '" + region +
+                          "'.");
+          if (!(c[0] < c[2] && c[1] < c[3]))
+            input_error("Fluid/Mesh motion region",
+                        "needs x0 < x1 and y0 < y1: '" + region + "'.");
+          if (mesh_motion != "harmonic")
+            input_error("Fluid/Mesh motion region",
+                        "needs <Fluid/Mesh motion> = harmonic.");
+          mesh_motion_region.emplace(Point<dim>(c[0], c[1]),
+                                     Point<dim>(c[2], c[3]));
+        }
       if (liquid_density <= 0.)
         input_error("Fluid/Liquid density", "must be positive.");
       if (gas_density <= 0.)
@@ -1608,6 +1647,22 @@ namespace impinge
                     "= partitioned needs <Linear solver/Method> = direct: the "
                     "block preconditioner is built for the monolithic "
                     "system, not for its fluid and solid sub-problems.");
+      // The generated layout's fluid-solid interface is y = 0 across the
+      // width; a mesh file's is checked when the mesh is there.
+      if (fluid.mesh_motion_region && geometry.mesh_file.empty() &&
+          geometry.with_fluid && geometry.with_solid)
+        {
+          const auto  &box = *fluid.mesh_motion_region;
+          const double x0  = geometry.inner_radius;
+          const double x1  = geometry.inner_radius + geometry.width;
+          if (box.first[0] > x0 || box.second[0] < x1 || box.first[1] > 0. ||
+              box.second[1] < 0.)
+            input_error("Fluid/Mesh motion region",
+                        "does not hold the fluid-solid interface (y = 0, " +
+                          Utilities::to_string(x0) +
+                          " <= x <= " + Utilities::to_string(x1) +
+                          "): the mesh must move wherever the solid does.");
+        }
       if (fluid.prescribed_velocity && fluid.mesh_motion != "none")
         input_error("Fluid/Prescribed velocity",
                     "needs <Fluid/Mesh motion> = none.");

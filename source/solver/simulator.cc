@@ -31,6 +31,23 @@ namespace impinge
 {
   using namespace dealii;
 
+  namespace
+  {
+    /** The point at unit coordinates @p unit of @p cell in the reference
+     * configuration, through the cell's d-linear map (MappingQ1 without
+     * the cost of its set-up per point). */
+    template <typename CellIterator>
+    Point<dim>
+    reference_position(const CellIterator &cell, const Point<dim> &unit)
+    {
+      Point<dim> x;
+      for (const auto v : cell->vertex_indices())
+        x +=
+          GeometryInfo<dim>::d_linear_shape_function(unit, v) * cell->vertex(v);
+      return x;
+    }
+  } // namespace
+
   Simulator::Simulator(const Parameters::All &parameters, MPI_Comm comm)
     : prm(parameters)
     , mpi_communicator(comm)
@@ -512,11 +529,53 @@ namespace impinge
     // to zero with no entries, as all_displacement_fixed() asks.
     const bool displacement_zero = mesh_fixed && (!has_solid || rigid_solid);
     const std::vector<Point<dim>> &unit_points = fe.get_unit_support_points();
-    std::vector<char>              done(n_local, 0);
+    // Mesh motion region: a fluid displacement DoF outside the box is held
+    // at zero. Whether it is outside depends on its position only, so the
+    // DoFs of ghost cells are told too, as above. The box holds the
+    // fluid-solid interface (checked below), so a DoF outside it on a fluid
+    // cell touches no solid cell, even one this rank does not see.
+    const auto &region      = fp.mesh_motion_region;
+    const auto  outside_box = [&](const auto &cell, const unsigned int i) {
+      if (!region)
+        return false;
+      const Point<dim> x   = reference_position(cell, unit_points[i]);
+      const double     tol = 1e-10 * region->first.distance(region->second);
+      bool             out = false;
+      for (unsigned int d = 0; d < dim; ++d)
+        out = out || x[d] < region->first[d] - tol ||
+              x[d] > region->second[d] + tol;
+      return out;
+    };
+    if (region && has_solid)
+      {
+        bool interface_outside = false;
+        for (const auto &cell : dofs.active_cell_iterators())
+          if (cell->is_locally_owned() && Geometry::is_solid(cell))
+            for (const auto f : cell->face_indices())
+              if (!cell->at_boundary(f) &&
+                  !Geometry::is_solid(cell->neighbor(f)))
+                for (const auto v : cell->face(f)->vertex_indices())
+                  {
+                    const Point<dim> &x = cell->face(f)->vertex(v);
+                    const double      tol =
+                      1e-10 * region->first.distance(region->second);
+                    for (unsigned int d = 0; d < dim; ++d)
+                      interface_outside = interface_outside ||
+                                          x[d] < region->first[d] - tol ||
+                                          x[d] > region->second[d] + tol;
+                  }
+        if (Utilities::MPI::logical_or(interface_outside, mpi_communicator))
+          throw ExcInvalidInput(
+            "<Fluid/Mesh motion region> does not hold the whole fluid-solid "
+            "interface: the mesh must move wherever the solid does.");
+      }
+    std::vector<char> done(n_local, 0);
     for (const auto &cell : dofs.active_cell_iterators())
-      if (cell->is_locally_owned() || (displacement_zero && cell->is_ghost()))
+      if (cell->is_locally_owned() ||
+          ((displacement_zero || region) && cell->is_ghost()))
         {
           cell->get_dof_indices(local_dofs);
+          const bool solid_cell = Geometry::is_solid(cell);
           for (unsigned int i = 0; i < n; ++i)
             {
               const auto         idx = local_dofs[i];
@@ -524,8 +583,13 @@ namespace impinge
               const unsigned int c   = fe.system_to_component_index(i).first;
               const bool         displacement =
                 c >= Layout::displacement && c < Layout::pressure;
-              if (done[k] || constraints.is_constrained(idx) ||
-                  (!on_owned[k] && !(displacement_zero && displacement)))
+              if (done[k] || constraints.is_constrained(idx))
+                continue;
+              // Held outside the mesh motion region.
+              const bool frozen = displacement && !solid_cell && !on_solid[k] &&
+                                  outside_box(cell, i);
+              if (!on_owned[k] &&
+                  !((displacement_zero && displacement) || frozen))
                 continue;
               done[k]               = 1;
               const bool fluid_only = on_fluid[k] && !on_solid[k];
@@ -541,6 +605,8 @@ namespace impinge
                 value = 0.;
               else if (c == Layout::pressure && fp.prescribed_velocity &&
                        fluid_only)
+                value = 0.;
+              else if (frozen)
                 value = 0.;
               else if (c >= Layout::displacement && c < Layout::pressure &&
                        fluid_only && (mesh_fixed || mesh_prescribed))

@@ -8,6 +8,7 @@
 
 #include <impinge/core/types.h>
 
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -198,7 +199,13 @@ namespace impinge
       double mesh_stretch_exponent  = 0.;
       /** A step whose mesh motion gives det F below this anywhere in the
        * fluid is rejected and retried with half the time step [-]. */
-      double         minimum_mesh_jacobian = 0.1;
+      double minimum_mesh_jacobian = 0.1;
+      /** With harmonic mesh motion the fluid mesh moves only inside this
+       * box of the reference configuration, lower and upper corner [m];
+       * fluid displacement DoFs outside it are held at zero. The box must
+       * hold the fluid-solid interface. Empty: the whole fluid region. */
+      std::optional<std::pair<dealii::Point<dim>, dealii::Point<dim>>>
+                     mesh_motion_region;
       VectorFunction mesh_displacement; ///< [m], mesh motion = prescribed
       /** The fluid velocity is the <Initial conditions/Velocity> function at
        * every time: only the phase field is solved (advection tests). */
