@@ -44,11 +44,7 @@ namespace
                            "  set Mesh motion region = 0, -0.5, 1, 0.2\n"
                            "end\n" :
                            "") +
-      "subsection Output\n  set Directory = " +
-      (region ? "region" : "everywhere") +
-      "\n  set Progress = false\n"
-      "  set Points = 0.1, 0; 0.2, 0.3; 0.05, 0.45; 0.3, 0.1; "
-      "0.6, 0.6; 0.9, 0.9; 0.4, -0.1; 0.15, -0.35; 0.8, -0.45\nend\n";
+      impinge_tests::drop_output_with_points(region ? "region" : "everywhere");
     return impinge_tests::run_drop_on_soft_substrate(
       rest, [](const Simulator &sim) {
         return Run{{sim.statistics(), sim.point_values(), sim.time()},

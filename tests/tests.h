@@ -203,6 +203,18 @@ namespace impinge_tests
            "end\n";
   }
 
+  /** Subsection Output of a drop run into @p directory, without progress
+   * lines, with nine points: one on the substrate surface, five in the
+   * drop and the gas, three in the substrate. */
+  inline std::string
+  drop_output_with_points(const std::string &directory)
+  {
+    return "subsection Output\n  set Directory = " + directory +
+           "\n  set Progress = false\n"
+           "  set Points = 0.1, 0; 0.2, 0.3; 0.05, 0.45; 0.3, 0.1; "
+           "0.6, 0.6; 0.9, 0.9; 0.4, -0.1; 0.15, -0.35; 0.8, -0.45\nend\n";
+  }
+
   /** Run run_drop_on_soft_substrate() with @p rest, output into
    * @p directory, and u, v, p at nine points in the drop, the gas and the
    * substrate. */
@@ -210,10 +222,7 @@ namespace impinge_tests
   run_drop_with_points(const std::string &rest, const std::string &directory)
   {
     return run_drop_on_soft_substrate(
-      rest + "subsection Output\n  set Directory = " + directory +
-        "\n  set Progress = false\n"
-        "  set Points = 0.1, 0; 0.2, 0.3; 0.05, 0.45; 0.3, 0.1; "
-        "0.6, 0.6; 0.9, 0.9; 0.4, -0.1; 0.15, -0.35; 0.8, -0.45\nend\n",
+      rest + drop_output_with_points(directory),
       [](const impinge::Simulator &sim) {
         return DropRun{sim.statistics(), sim.point_values(), sim.time()};
       });

@@ -534,17 +534,14 @@ namespace impinge
     // DoFs of ghost cells are told too, as above. The box holds the
     // fluid-solid interface (checked below), so a DoF outside it on a fluid
     // cell touches no solid cell, even one this rank does not see.
-    const auto &region      = fp.mesh_motion_region;
-    const auto  outside_box = [&](const auto &cell, const unsigned int i) {
-      if (!region)
-        return false;
-      const Point<dim> x   = reference_position(cell, unit_points[i]);
-      const double     tol = 1e-10 * region->first.distance(region->second);
-      bool             out = false;
+    const auto  &region = fp.mesh_motion_region;
+    const double tol =
+      region ? 1e-10 * region->first.distance(region->second) : 0.;
+    const auto outside_box = [&](const Point<dim> &x) {
       for (unsigned int d = 0; d < dim; ++d)
-        out = out || x[d] < region->first[d] - tol ||
-              x[d] > region->second[d] + tol;
-      return out;
+        if (x[d] < region->first[d] - tol || x[d] > region->second[d] + tol)
+          return true;
+      return false;
     };
     if (region && has_solid)
       {
@@ -555,15 +552,8 @@ namespace impinge
               if (!cell->at_boundary(f) &&
                   !Geometry::is_solid(cell->neighbor(f)))
                 for (const auto v : cell->face(f)->vertex_indices())
-                  {
-                    const Point<dim> &x = cell->face(f)->vertex(v);
-                    const double      tol =
-                      1e-10 * region->first.distance(region->second);
-                    for (unsigned int d = 0; d < dim; ++d)
-                      interface_outside = interface_outside ||
-                                          x[d] < region->first[d] - tol ||
-                                          x[d] > region->second[d] + tol;
-                  }
+                  interface_outside =
+                    interface_outside || outside_box(cell->face(f)->vertex(v));
         if (Utilities::MPI::logical_or(interface_outside, mpi_communicator))
           throw ExcInvalidInput(
             "<Fluid/Mesh motion region> does not hold the whole fluid-solid "
@@ -575,7 +565,6 @@ namespace impinge
           ((displacement_zero || region) && cell->is_ghost()))
         {
           cell->get_dof_indices(local_dofs);
-          const bool solid_cell = Geometry::is_solid(cell);
           for (unsigned int i = 0; i < n; ++i)
             {
               const auto         idx = local_dofs[i];
@@ -585,9 +574,11 @@ namespace impinge
                 c >= Layout::displacement && c < Layout::pressure;
               if (done[k] || constraints.is_constrained(idx))
                 continue;
-              // Held outside the mesh motion region.
-              const bool frozen = displacement && !solid_cell && !on_solid[k] &&
-                                  outside_box(cell, i);
+              // Held outside the mesh motion region (on_solid covers every
+              // DoF of a solid cell this rank sees).
+              const bool frozen =
+                region && displacement && !on_solid[k] &&
+                outside_box(reference_position(cell, unit_points[i]));
               if (!on_owned[k] &&
                   !((displacement_zero && displacement) || frozen))
                 continue;
