@@ -92,6 +92,29 @@ main(int argc, char **argv)
             << ": |J d - FD| / |J d| below 1e-6 in all, in the v, u, p, phi "
                "blocks and on the open boundary: "
             << (error.max() < 1e-6 ? "yes" : "NO") << std::endl;
+        if (!rigid)
+          {
+            // The pattern holds the couplings the residual has: the mesh
+            // rows none in v, p or phi, continuity and the phase field
+            // none in each other (Simulator::make_cell_couplings()).
+            using namespace Layout;
+            const auto &J   = sim.jacobian();
+            const auto  nnz = [&](const unsigned int i, const unsigned int j) {
+              return J.block(i, j).n_nonzero_elements();
+            };
+            out << "  blocks u-p, u-phi, p-phi, phi-p without entries, u-v "
+                   "with fewer than v-u: "
+                << (nnz(displacement_block, pressure_block) +
+                            nnz(displacement_block, phase_field_block) +
+                            nnz(pressure_block, phase_field_block) +
+                            nnz(phase_field_block, pressure_block) ==
+                          0 &&
+                        nnz(displacement_block, velocity_block) <
+                          nnz(velocity_block, displacement_block) ?
+                      "yes" :
+                      "NO")
+                << std::endl;
+          }
         if (rigid)
           out << "  fluid cells linearised without the displacement: "
               << (sim.n_fixed_mesh_linearizations() > 0 ? "yes" : "NO")

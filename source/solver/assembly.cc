@@ -1399,6 +1399,24 @@ namespace impinge
               linearize(Sacado::Fad::SFad<double, 24>(), nullptr);
             else
               linearize(ADNumber(), nullptr);
+            // The sparsity pattern leaves these out (setup_dofs()), unless
+            // the row or column is fixed (constrained with no entries):
+            // the distribution then writes nothing there.
+            const auto fixed = [&](const unsigned int i) {
+              const auto *entries = cm.get_constraint_entries(local_dofs[i]);
+              return entries != nullptr && entries->empty();
+            };
+            for (const auto &[i, j] : uncoupled_entries[solid ? 1 : 0])
+              AssertThrow(cell_matrix(i, j) == 0. || fixed(i) || fixed(j),
+                          ExcMessage("The cell Jacobian couples DoFs that "
+                                     "the sparsity pattern leaves apart "
+                                     "(Simulator::make_cell_couplings()): "
+                                     "component " +
+                                     std::to_string(component[i]) +
+                                     " on component " +
+                                     std::to_string(component[j]) +
+                                     (solid ? " in a solid cell." :
+                                              " in a fluid cell.")));
             cm.distribute_local_to_global(
               cell_matrix, cell_rhs, local_dofs, system_matrix, system_rhs);
             if (!solid && has_solid)

@@ -292,39 +292,31 @@ namespace impinge
 
     make_constraints(current_time, current_time);
 
-    // Constrained rows keep their entries: the quasi-static preconditioner
-    // writes their diagonal into the off-diagonal blocks.
-    // Where every displacement DoF is constrained with no entries (rigid and
-    // fluid-only runs on a fixed mesh) its rows carry only the constraint
-    // diagonal and its columns are condensed away: the pattern keeps just
-    // the couplings of each displacement component with itself, which hold
-    // that diagonal. The other entries were stored zeros, set up at every
-    // mesh change and carried through every product with the matrix (in
-    // the rising bubble the set-up after a mesh change took twice as long).
-    // Not in quasi-static runs, whose preconditioner needs those entries.
+    // The pattern holds the couplings the residual has, cell by cell
+    // (make_cell_couplings()); the distribution of the cell matrices
+    // leaves out the zeros, so nothing is written outside it. Constrained
+    // rows keep their entries: the quasi-static preconditioner writes their
+    // diagonal into the off-diagonal blocks.
     TrilinosWrappers::BlockSparsityPattern sp(owned_partitioning,
                                               owned_partitioning,
                                               relevant_partitioning,
                                               mpi_communicator);
-    Table<2, DoFTools::Coupling>           coupling(Layout::n_components,
-                                          Layout::n_components);
-    coupling.fill(DoFTools::always);
     displacement_fixed =
       !prm.time_stepping.quasi_static && all_displacement_fixed();
-    if (displacement_fixed)
-      for (unsigned int c = Layout::displacement; c < Layout::pressure; ++c)
-        for (unsigned int d = 0; d < Layout::n_components; ++d)
+    make_cell_couplings();
+    {
+      std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
           {
-            coupling(c, d) = c == d ? DoFTools::always : DoFTools::none;
-            coupling(d, c) = coupling(c, d);
+            cell->get_dof_indices(local_dofs);
+            newton_constraints.add_entries_local_to_global(
+              local_dofs,
+              sp,
+              true,
+              cell_coupling[Geometry::is_solid(cell) ? 1 : 0]);
           }
-    DoFTools::make_sparsity_pattern(dofs,
-                                    coupling,
-                                    sp,
-                                    newton_constraints,
-                                    true,
-                                    Utilities::MPI::this_mpi_process(
-                                      mpi_communicator));
+    }
     sp.compress();
     system_matrix.reinit(sp);
     jacobian_reusable            = false;
@@ -348,6 +340,63 @@ namespace impinge
                      mpi_communicator);
     for (auto &n : interface_normal)
       n.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
+  }
+
+  void
+  Simulator::make_cell_couplings()
+  {
+    // Component couplings: does the residual of a row of component c on a
+    // cell of this kind depend on the DoFs of component d?
+    // Where every displacement DoF is constrained with no entries (rigid and
+    // fluid-only runs on a fixed mesh) its rows carry only the constraint
+    // diagonal and its columns are condensed away: the pattern keeps just
+    // the couplings of each displacement component with itself, which hold
+    // that diagonal (in the rising bubble the set-up after a mesh change
+    // took twice as long with the full coupling). Quasi-static runs keep
+    // every coupling, as their preconditioner needs the constrained rows'
+    // entries.
+    using namespace Layout;
+    const auto kind = [](const unsigned int c) {
+      return c < displacement ? 0 : c < pressure ? 1 : c - pressure + 2;
+    }; // 0 v, 1 u, 2 p, 3 phi
+    Table<2, bool> fluid(n_components, n_components);
+    Table<2, bool> solid(n_components, n_components);
+    for (unsigned int c = 0; c < n_components; ++c)
+      for (unsigned int d = 0; d < n_components; ++d)
+        {
+          const unsigned int row = kind(c), col = kind(d);
+          // Fluid: momentum on everything; the mesh equation on u alone;
+          // continuity on v and u (and p, whose pattern the pressure mass
+          // and Laplacian of the preconditioner copy); the phase field on
+          // v, u and itself.
+          fluid(c, d) = row == 0 || col == row || (row >= 2 && col <= 1);
+          // Solid: momentum and kinematics in v and u; its p and phi DoFs
+          // are constrained, and their rows keep the diagonal only.
+          solid(c, d) = row <= 1 && col <= 1;
+          if (prm.time_stepping.quasi_static)
+            fluid(c, d) = solid(c, d) = true;
+          // See displacement_is_fixed().
+          if (displacement_fixed && (row == 1 || col == 1) && c != d)
+            fluid(c, d) = solid(c, d) = false;
+        }
+
+    const unsigned int n = fe.n_dofs_per_cell();
+    for (unsigned int k = 0; k < 2; ++k)
+      {
+        cell_coupling[k].reinit(n, n);
+        uncoupled_entries[k].clear();
+      }
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int j = 0; j < n; ++j)
+        {
+          const unsigned int c   = fe.system_to_component_index(i).first;
+          const unsigned int d   = fe.system_to_component_index(j).first;
+          cell_coupling[0](i, j) = fluid(c, d);
+          cell_coupling[1](i, j) = solid(c, d) || i == j;
+          for (unsigned int k = 0; k < 2; ++k)
+            if (!cell_coupling[k](i, j))
+              uncoupled_entries[k].emplace_back(i, j);
+        }
   }
 
   bool

@@ -4,6 +4,7 @@
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/function.h>
 #include <deal.II/base/index_set.h>
+#include <deal.II/base/table.h>
 #include <deal.II/base/timer.h>
 
 #include <deal.II/distributed/tria.h>
@@ -140,6 +141,12 @@ namespace impinge
 
     /** @name Access for tests and postprocessing. */
     /** @{ */
+    /** The Newton matrix of the last assembly, in its sparsity pattern. */
+    const dealii::TrilinosWrappers::BlockSparseMatrix &
+    jacobian() const
+    {
+      return system_matrix;
+    }
     const dealii::DoFHandler<dim> &
     dof_handler() const
     {
@@ -234,6 +241,9 @@ namespace impinge
      * constrained in newton_constraints with no entries (collective). */
     bool
     all_displacement_fixed() const;
+    /** Sets cell_coupling; needs displacement_fixed. */
+    void
+    make_cell_couplings();
     void
     apply_initial_conditions();
     /** Make the initial velocity discretely divergence-free. */
@@ -515,6 +525,18 @@ namespace impinge
     std::array<double, 2> jacobian_dt       = {{0., 0.}};
     /** See displacement_is_fixed(); set by setup_dofs(). */
     bool displacement_fixed = false;
+    /** Which entries of a cell matrix the residual can make non-zero, on a
+     * fluid (0) and a solid (1) cell: the sparsity pattern holds these
+     * couplings only. With the full coupling of every field with every
+     * other, 27-33 % of the stored entries of the seed case were zeros
+     * (the mesh rows' v, p and phi columns, the solid cells' p and phi),
+     * carried through every product with the matrix. */
+    std::array<dealii::Table<2, bool>, 2> cell_coupling;
+    /** The (row, column) pairs of a cell matrix that cell_coupling leaves
+     * out, on a fluid (0) and a solid (1) cell: assemble() checks that
+     * they are zero, since an entry outside the pattern would be dropped. */
+    std::array<std::vector<std::pair<unsigned int, unsigned int>>, 2>
+      uncoupled_entries;
     /** See n_fixed_mesh_linearizations(). */
     unsigned long                          fixed_mesh_linearizations = 0;
     std::unique_ptr<Epetra_MultiVector>    rigid_body_modes;
