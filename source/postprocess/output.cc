@@ -123,7 +123,8 @@ namespace impinge
   void
   Simulator::for_each_fluid_point(
     const BlockVector                                 &state,
-    const std::function<void(double, double, double)> &visit) const
+    const std::function<void(double, double, double)> &visit,
+    const bool                                         skip_undeformed) const
   {
     const auto                       cs  = prm.geometry.coordinate_system;
     const bool                       axi = cs == CoordinateSystem::axisymmetric;
@@ -138,9 +139,26 @@ namespace impinge
     std::vector<double>              phi(quadrature.size());
     std::vector<Tensor<1, dim>>      u(quadrature.size());
     std::vector<Tensor<2, dim>>      grad_u(quadrature.size());
+    std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
+    const auto                           undeformed = [&](const auto &cell) {
+      cell->get_dof_indices(local_dofs);
+      for (unsigned int i = 0; i < local_dofs.size(); ++i)
+        {
+          const unsigned int c = fe.system_to_component_index(i).first;
+          if (c >= Layout::displacement && c < Layout::pressure &&
+              state(local_dofs[i]) != 0.)
+            return false;
+        }
+      return true;
+    };
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->is_locally_owned() && !Geometry::is_solid(cell))
         {
+          if (skip_undeformed && undeformed(cell))
+            {
+              visit(1., 0., 0.);
+              continue;
+            }
           fev.reinit(cell);
           fev[phase].get_function_values(state, phi);
           fev[displacement].get_function_values(state, u);
@@ -164,9 +182,10 @@ namespace impinge
     // Its own timer section: the line search calls it for every trial step.
     TimerOutput::Scope t(timer, "mesh check");
     double             j_min = 1e300;
-    for_each_fluid_point(current, [&](const double J, double, double) {
-      j_min = std::min(j_min, J);
-    });
+    for_each_fluid_point(
+      current,
+      [&](const double J, double, double) { j_min = std::min(j_min, J); },
+      true);
     return Utilities::MPI::min(j_min, mpi_communicator);
   }
 

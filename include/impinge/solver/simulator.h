@@ -224,11 +224,15 @@ namespace impinge
      * reference weight JxW (times 2 pi r in axisymmetric) and phi there.
      * The one place that builds J = det F from the displacement for
      * postprocessing (min_mesh_jacobian, phase_volume).
+     * With @p skip_undeformed a cell whose displacement DoFs are all zero
+     * (J = 1 at every point: the fluid above a <Mesh motion region>) is
+     * visited once, with J = 1, weight 0 and phi 0, and not evaluated.
      */
     void
     for_each_fluid_point(
       const BlockVector                                 &state,
-      const std::function<void(double, double, double)> &visit) const;
+      const std::function<void(double, double, double)> &visit,
+      bool skip_undeformed = false) const;
 
     // --- setup (simulator.cc)
     void
