@@ -115,7 +115,7 @@ main(int argc, char **argv)
                       "NO")
                 << std::endl;
           }
-        if (rigid)
+        else
           out << "  fluid cells linearised without the displacement: "
               << (sim.n_fixed_mesh_linearizations() > 0 ? "yes" : "NO")
               << std::endl;

@@ -1372,11 +1372,16 @@ namespace impinge
             // are all fixed at zero (a fixed mesh) is linearised in the
             // other fields only (26 or 16 slots), one whose v and p are
             // fixed too in phi only (4 slots).
-            // Held at zero change: the columns of such a DoF meet only a
-            // zero increment, so they need no derivative slot.
-            const auto held = [&](const unsigned int i) {
+            // Fixed: constrained with no entries, so the distribution
+            // writes nothing into its row or column. Held at zero change
+            // (fixed and homogeneous): the columns of such a DoF meet only
+            // a zero increment, so they need no derivative slot.
+            const auto fixed = [&](const unsigned int i) {
               const auto *entries = cm.get_constraint_entries(local_dofs[i]);
-              return entries != nullptr && entries->empty() &&
+              return entries != nullptr && entries->empty();
+            };
+            const auto held = [&](const unsigned int i) {
+              return fixed(i) &&
                      !cm.is_inhomogeneously_constrained(local_dofs[i]);
             };
             const bool fixed_mesh =
@@ -1400,12 +1405,7 @@ namespace impinge
             else
               linearize(ADNumber(), nullptr);
             // The sparsity pattern leaves these out (setup_dofs()), unless
-            // the row or column is fixed (constrained with no entries):
-            // the distribution then writes nothing there.
-            const auto fixed = [&](const unsigned int i) {
-              const auto *entries = cm.get_constraint_entries(local_dofs[i]);
-              return entries != nullptr && entries->empty();
-            };
+            // the row or column is fixed.
             for (const auto &[i, j] : uncoupled_entries[solid ? 1 : 0])
               AssertThrow(cell_matrix(i, j) == 0. || fixed(i) || fixed(j),
                           ExcMessage("The cell Jacobian couples DoFs that "
