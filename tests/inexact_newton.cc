@@ -44,18 +44,17 @@ main(int argc, char **argv)
   out << std::setprecision(4);
 
   const auto inexact = run("1e-3"), exact = run("1e-8");
-  const auto points  = impinge_tests::compare_drop_runs(out, inexact, exact);
+  const auto points = impinge_tests::compare_drop_runs(out, inexact, exact);
   out << "fewer FGMRES iterations with the inexact updates: "
-      << check(inexact.stats.linear_iterations <
-               exact.stats.linear_iterations)
+      << check(inexact.stats.linear_iterations < exact.stats.linear_iterations)
       << '\n';
   // The counts depend on round-off near the tolerances; they go to the
   // terminal, not into the compared output.
   if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
     std::cout << "1e-3: " << inexact.stats.newton_iterations << " updates, "
-              << inexact.stats.linear_iterations << " FGMRES; 1e-8: "
-              << exact.stats.newton_iterations << " updates, "
-              << exact.stats.linear_iterations
+              << inexact.stats.linear_iterations
+              << " FGMRES; 1e-8: " << exact.stats.newton_iterations
+              << " updates, " << exact.stats.linear_iterations
               << " FGMRES; largest point difference " << points.largest
               << " of " << points.scale << std::endl;
 }

@@ -6,7 +6,11 @@
 // falling) is run with the box y <= 0.2 and with the whole fluid moving.
 // Checked: u is zero at the four fluid points above the box and not zero
 // there without it; the cells above it were linearised in the other fields
-// only, none without the box; and the flow is the same ALE solution on
+// only, none without the box; the Jacobian's pattern holds the momentum
+// rows' displacement columns only where the mesh moves (under half as
+// many entries as the v-v block with the box, about as many without: the
+// box holds 0.2 of the fluid's height); and
+// the flow is the same ALE solution on
 // another mesh motion: the liquid volume, the solid's kinetic energy and
 // the substrate's displacement agree with the whole-fluid run to 1e-3 of
 // their scale, v and p at the nine points to 5e-2 (the largest difference
@@ -34,6 +38,9 @@ namespace
   {
     impinge_tests::DropRun drop;
     unsigned long          fixed_mesh_linearizations;
+    // Stored entries of the Jacobian's v-u and v-v blocks at the end.
+    std::size_t momentum_displacement_entries;
+    std::size_t momentum_velocity_entries;
   };
 
   Run
@@ -47,8 +54,13 @@ namespace
       impinge_tests::drop_output_with_points(region ? "region" : "everywhere");
     return impinge_tests::run_drop_on_soft_substrate(
       rest, [](const Simulator &sim) {
+        const auto &J = sim.jacobian();
         return Run{{sim.statistics(), sim.point_values(), sim.time()},
-                   sim.n_fixed_mesh_linearizations()};
+                   sim.n_fixed_mesh_linearizations(),
+                   J.block(Layout::velocity_block, Layout::displacement_block)
+                     .n_nonzero_elements(),
+                   J.block(Layout::velocity_block, Layout::velocity_block)
+                     .n_nonzero_elements()};
       });
   }
 
@@ -88,6 +100,13 @@ main(int argc, char **argv)
          "box: "
       << check(a.fixed_mesh_linearizations > 0 &&
                b.fixed_mesh_linearizations == 0)
+      << '\n'
+      << "v-u entries under half the v-v entries with the box, over 99 % "
+         "without it: "
+      << check(2 * a.momentum_displacement_entries <
+                 a.momentum_velocity_entries &&
+               100 * b.momentum_displacement_entries >
+                 99 * b.momentum_velocity_entries)
       << '\n';
 
   // v and p (and u in the solid) of the two runs.
@@ -125,8 +144,12 @@ main(int argc, char **argv)
       << '\n';
   if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
     std::cout << "box: " << a.fixed_mesh_linearizations
-              << " fixed-mesh linearisations; flow difference " << flow.largest
-              << " of " << flow.scale << ", substrate " << solid.largest
-              << " of " << solid.scale << "; kinetic energy "
+              << " fixed-mesh linearisations; v-u/v-v entries "
+              << a.momentum_displacement_entries << '/'
+              << a.momentum_velocity_entries << " (box), "
+              << b.momentum_displacement_entries << '/'
+              << b.momentum_velocity_entries << "; flow difference "
+              << flow.largest << " of " << flow.scale << ", substrate "
+              << solid.largest << " of " << solid.scale << "; kinetic energy "
               << la.kinetic_energy << " and " << lb.kinetic_energy << std::endl;
 }

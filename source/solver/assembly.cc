@@ -1384,6 +1384,17 @@ namespace impinge
               return fixed(i) &&
                      !cm.is_inhomogeneously_constrained(local_dofs[i]);
             };
+            // The pattern of a fixed mesh (Simulator::fixed_mesh_pattern())
+            // has no displacement couplings but the diagonal: this
+            // assembly's constraints must fix those DoFs as well, or the
+            // distribution would write outside the pattern.
+            AssertThrow(solid || !fixed_mesh_pattern(local_dofs) ||
+                          std::all_of(u_local.begin(), u_local.end(), fixed),
+                        ExcMessage("A fluid cell whose displacement DoFs the "
+                                   "Newton constraints fix, and whose "
+                                   "sparsity pattern therefore has no "
+                                   "displacement couplings, is assembled "
+                                   "with constraints that leave one free."));
             const bool fixed_mesh =
               !solid && n_free == n_reduced_slots &&
               std::all_of(u_local.begin(), u_local.end(), held);

@@ -310,11 +310,14 @@ namespace impinge
         if (cell->is_locally_owned())
           {
             cell->get_dof_indices(local_dofs);
+            const bool solid = Geometry::is_solid(cell);
             newton_constraints.add_entries_local_to_global(
               local_dofs,
               sp,
               true,
-              cell_coupling[Geometry::is_solid(cell) ? 1 : 0]);
+              cell_coupling[solid                          ? 1 :
+                            fixed_mesh_pattern(local_dofs) ? 2 :
+                                                             0]);
           }
     }
     sp.compress();
@@ -381,11 +384,10 @@ namespace impinge
         }
 
     const unsigned int n = fe.n_dofs_per_cell();
+    for (unsigned int k = 0; k < 3; ++k)
+      cell_coupling[k].reinit(n, n);
     for (unsigned int k = 0; k < 2; ++k)
-      {
-        cell_coupling[k].reinit(n, n);
-        uncoupled_entries[k].clear();
-      }
+      uncoupled_entries[k].clear();
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int j = 0; j < n; ++j)
         {
@@ -393,10 +395,39 @@ namespace impinge
           const unsigned int d   = fe.system_to_component_index(j).first;
           cell_coupling[0](i, j) = fluid(c, d);
           cell_coupling[1](i, j) = solid(c, d) || i == j;
+          // A fixed mesh: the displacement rows and columns are constrained
+          // with no entries, and the distribution writes only their
+          // diagonal. The cells inside the mesh motion region keep their
+          // entries, so the displacement block's pattern still contains
+          // the momentum rows' displacement columns (BlockPreconditioner
+          // adds A_vu to a copy of A_uu).
+          cell_coupling[2](i, j) =
+            i == j || (fluid(c, d) && kind(c) != 1 && kind(d) != 1);
           for (unsigned int k = 0; k < 2; ++k)
             if (!cell_coupling[k](i, j))
               uncoupled_entries[k].emplace_back(i, j);
         }
+    fixed_mesh_patterns =
+      has_fluid && !prm.time_stepping.quasi_static && !displacement_fixed;
+  }
+
+  bool
+  Simulator::fixed_mesh_pattern(
+    const std::vector<types::global_dof_index> &local_dofs) const
+  {
+    if (!fixed_mesh_patterns)
+      return false;
+    for (unsigned int i = 0; i < local_dofs.size(); ++i)
+      {
+        const unsigned int c = fe.system_to_component_index(i).first;
+        if (c < Layout::displacement || c >= Layout::pressure)
+          continue;
+        const auto *entries =
+          newton_constraints.get_constraint_entries(local_dofs[i]);
+        if (entries == nullptr || !entries->empty())
+          return false;
+      }
+    return true;
   }
 
   bool

@@ -248,6 +248,15 @@ namespace impinge
     /** Sets cell_coupling; needs displacement_fixed. */
     void
     make_cell_couplings();
+    /** Whether a fluid cell with the DoFs @p local_dofs gets the pattern
+     * of a fixed mesh, cell_coupling[2]: every displacement DoF constrained
+     * in newton_constraints with no entries (outside the mesh motion
+     * region, say), in a run that is not quasi-static and whose
+     * displacement is not fixed everywhere (displacement_is_fixed(), whose
+     * pattern is lean already). */
+    bool
+    fixed_mesh_pattern(
+      const std::vector<dealii::types::global_dof_index> &local_dofs) const;
     void
     apply_initial_conditions();
     /** Make the initial velocity discretely divergence-free. */
@@ -534,8 +543,14 @@ namespace impinge
      * couplings only. With the full coupling of every field with every
      * other, 27-33 % of the stored entries of the seed case were zeros
      * (the mesh rows' v, p and phi columns, the solid cells' p and phi),
-     * carried through every product with the matrix. */
-    std::array<dealii::Table<2, bool>, 2> cell_coupling;
+     * carried through every product with the matrix. Index 2: a fluid
+     * cell whose displacement DoFs are all fixed (fixed_mesh_pattern()),
+     * whose displacement rows and columns hold only their diagonal: their
+     * other entries are constrained ones, which the distribution never
+     * writes, and they were more than half of such a cell's entries. */
+    std::array<dealii::Table<2, bool>, 3> cell_coupling;
+    /** Whether cell_coupling[2] is in use (set by make_cell_couplings()). */
+    bool fixed_mesh_patterns = false;
     /** The (row, column) pairs of a cell matrix that cell_coupling leaves
      * out, on a fluid (0) and a solid (1) cell: assemble() checks that
      * they are zero, since an entry outside the pattern would be dropped. */
