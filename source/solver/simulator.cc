@@ -415,8 +415,13 @@ namespace impinge
   Simulator::fixed_mesh_pattern(
     const std::vector<types::global_dof_index> &local_dofs) const
   {
-    if (!fixed_mesh_patterns)
-      return false;
+    return fixed_mesh_patterns && displacement_dofs_fixed(local_dofs);
+  }
+
+  bool
+  Simulator::displacement_dofs_fixed(
+    const std::vector<types::global_dof_index> &local_dofs) const
+  {
     for (unsigned int i = 0; i < local_dofs.size(); ++i)
       {
         const unsigned int c = fe.system_to_component_index(i).first;
@@ -441,16 +446,8 @@ namespace impinge
         if (cell->is_locally_owned())
           {
             cell->get_dof_indices(local_dofs);
-            for (unsigned int i = 0; i < local_dofs.size(); ++i)
-              {
-                const unsigned int c = fe.system_to_component_index(i).first;
-                if (c < Layout::displacement || c >= Layout::pressure)
-                  continue;
-                const auto *entries =
-                  newton_constraints.get_constraint_entries(local_dofs[i]);
-                if (entries == nullptr || !entries->empty())
-                  return false;
-              }
+            if (!displacement_dofs_fixed(local_dofs))
+              return false;
           }
       return true;
     };

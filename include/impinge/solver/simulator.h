@@ -257,6 +257,11 @@ namespace impinge
     bool
     fixed_mesh_pattern(
       const std::vector<dealii::types::global_dof_index> &local_dofs) const;
+    /** Whether newton_constraints constrain every displacement DoF among
+     * a cell's @p local_dofs with no entries (a fixed DoF). */
+    bool
+    displacement_dofs_fixed(
+      const std::vector<dealii::types::global_dof_index> &local_dofs) const;
     void
     apply_initial_conditions();
     /** Make the initial velocity discretely divergence-free. */
