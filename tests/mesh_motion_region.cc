@@ -9,14 +9,13 @@
 // only, none without the box; the Jacobian's pattern holds the momentum
 // rows' displacement columns only where the mesh moves (under half as
 // many entries as the v-v block with the box, about as many without: the
-// box holds 0.2 of the fluid's height); and
-// the flow is the same ALE solution on
-// another mesh motion: the liquid volume, the solid's kinetic energy and
-// the substrate's displacement agree with the whole-fluid run to 1e-3 of
-// their scale, v and p at the nine points to 5e-2 (the largest difference
-// is 2 % of the pressure scale: the substrate sinks 7 mm, 12 % of the
-// finest cell, and the two mesh motions spread that over heights of 0.2
-// and 1, two discretisations that differ at that order).
+// box holds 0.2 of the fluid's height); and the flow is the same ALE
+// solution on another mesh motion: the liquid volume, the solid's kinetic
+// energy and the substrate's displacement agree with the whole-fluid run
+// to 1e-3 of their scale, v and p at the nine points to 5e-2 (the largest
+// difference is 2 % of the pressure scale: the substrate sinks 7 mm, 12 %
+// of the finest cell, and the two mesh motions spread that over heights
+// of 0.2 and 1, two discretisations that differ at that order).
 
 #include <deal.II/base/mpi.h>
 
