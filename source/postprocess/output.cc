@@ -75,15 +75,20 @@ namespace impinge
     const FEValuesExtractors::Vector displacement(Layout::displacement);
     std::vector<Tensor<1, dim>>      v(quadrature.size()), u(quadrature.size());
     std::vector<Tensor<2, dim>>      grad_u(quadrature.size());
+    std::vector<double>              cell_values(fe.n_dofs_per_cell());
+    const ArrayView<double>          cell_view = make_array_view(cell_values);
 
     StepQuantities q;
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->is_locally_owned() && Geometry::is_solid(cell))
         {
           fev.reinit(cell);
-          fev[velocity].get_function_values(current, v);
-          fev[displacement].get_function_values(current, u);
-          fev[displacement].get_function_gradients(current, grad_u);
+          cell->get_dof_values(current, cell_values.begin(), cell_values.end());
+          fev[velocity].get_function_values_from_local_dof_values(cell_view, v);
+          fev[displacement].get_function_values_from_local_dof_values(cell_view,
+                                                                      u);
+          fev[displacement].get_function_gradients_from_local_dof_values(
+            cell_view, grad_u);
           for (unsigned int k = 0; k < quadrature.size(); ++k)
             {
               const double r = fev.quadrature_point(k)[0];
@@ -140,7 +145,9 @@ namespace impinge
     std::vector<Tensor<1, dim>>      u(quadrature.size());
     std::vector<Tensor<2, dim>>      grad_u(quadrature.size());
     std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
-    const auto                           undeformed = [&](const auto &cell) {
+    std::vector<double>                  cell_values(fe.n_dofs_per_cell());
+    const ArrayView<double> cell_view  = make_array_view(cell_values);
+    const auto              undeformed = [&](const auto &cell) {
       cell->get_dof_indices(local_dofs);
       for (unsigned int i = 0; i < local_dofs.size(); ++i)
         {
@@ -160,9 +167,12 @@ namespace impinge
               continue;
             }
           fev.reinit(cell);
-          fev[phase].get_function_values(state, phi);
-          fev[displacement].get_function_values(state, u);
-          fev[displacement].get_function_gradients(state, grad_u);
+          cell->get_dof_values(state, cell_values.begin(), cell_values.end());
+          fev[phase].get_function_values_from_local_dof_values(cell_view, phi);
+          fev[displacement].get_function_values_from_local_dof_values(cell_view,
+                                                                      u);
+          fev[displacement].get_function_gradients_from_local_dof_values(
+            cell_view, grad_u);
           for (unsigned int k = 0; k < quadrature.size(); ++k)
             {
               const Point<dim> &X = fev.quadrature_point(k);
@@ -213,6 +223,8 @@ namespace impinge
     std::vector<Tensor<2, dim>>      grad_u(nq), grad_v(nq);
     std::vector<double>              p(nq), phi(nq);
     std::vector<Tensor<1, dim>>      grad_phi(nq);
+    std::vector<double>              cell_values(fe.n_dofs_per_cell());
+    const ArrayView<double>          cell_view = make_array_view(cell_values);
 
     double volume = 0., ke = 0., max_p = -1e300, min_p = 1e300;
     double min_phi = 1e300, max_phi = -1e300, y_moment = 0., vy_moment = 0.;
@@ -238,9 +250,14 @@ namespace impinge
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->is_locally_owned() && !Geometry::is_solid(cell))
         {
+          // The cell's values are read once: an entry of a ghosted
+          // Trilinos vector is found by a search of its map.
+          cell->get_dof_values(current, cell_values.begin(), cell_values.end());
           sub_fev.reinit(cell);
-          sub_fev[phase].get_function_values(current, sub_phi);
-          sub_fev[displacement].get_function_values(current, sub_u);
+          sub_fev[phase].get_function_values_from_local_dof_values(cell_view,
+                                                                   sub_phi);
+          sub_fev[displacement].get_function_values_from_local_dof_values(
+            cell_view, sub_u);
           const double hi = *std::max_element(sub_phi.begin(), sub_phi.end());
           // Cells wholly in the gas add nothing; the others add their
           // part above 1/2 (all of it inside the liquid) and the level line.
@@ -270,12 +287,15 @@ namespace impinge
             }
 
           fev.reinit(cell);
-          fev[velocity].get_function_values(current, v);
-          fev[displacement].get_function_values(current, u);
-          fev[displacement].get_function_gradients(current, grad_u);
-          fev[pressure].get_function_values(current, p);
-          fev[phase].get_function_values(current, phi);
-          fev[phase].get_function_gradients(current, grad_phi);
+          fev[velocity].get_function_values_from_local_dof_values(cell_view, v);
+          fev[displacement].get_function_values_from_local_dof_values(cell_view,
+                                                                      u);
+          fev[displacement].get_function_gradients_from_local_dof_values(
+            cell_view, grad_u);
+          fev[pressure].get_function_values_from_local_dof_values(cell_view, p);
+          fev[phase].get_function_values_from_local_dof_values(cell_view, phi);
+          fev[phase].get_function_gradients_from_local_dof_values(cell_view,
+                                                                  grad_phi);
           for (unsigned int k = 0; k < nq; ++k)
             {
               const Point<dim>  &X = fev.quadrature_point(k);
@@ -313,12 +333,16 @@ namespace impinge
                 std::vector<double>         pf(nf), phif(nf);
                 std::vector<Tensor<2, dim>> gvf(nf);
                 std::vector<Tensor<1, dim>> uf(nf);
-                ffev[displacement].get_function_values(current, uf);
+                ffev[displacement].get_function_values_from_local_dof_values(
+                  cell_view, uf);
                 for (const auto &uk : uf)
                   interface_u = std::max(interface_u, uk.norm());
-                ffev[pressure].get_function_values(current, pf);
-                ffev[phase].get_function_values(current, phif);
-                ffev[velocity].get_function_gradients(current, gvf);
+                ffev[pressure].get_function_values_from_local_dof_values(
+                  cell_view, pf);
+                ffev[phase].get_function_values_from_local_dof_values(cell_view,
+                                                                      phif);
+                ffev[velocity].get_function_gradients_from_local_dof_values(
+                  cell_view, gvf);
                 for (unsigned int k = 0; k < nf; ++k)
                   {
                     const Point<dim>     &X = ffev.quadrature_point(k);

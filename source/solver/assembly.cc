@@ -1168,7 +1168,13 @@ namespace impinge
     std::vector<Tensor<1, dim>>          body(quadrature.size());
     std::vector<double>                  kappa(quadrature.size(), 0.);
     std::vector<Tensor<1, dim>>          nodal_normal(quadrature.size());
-    std::vector<Tensor<1, dim>>          face_traction(face_quadrature.size());
+    std::vector<unsigned int>            phi_local;
+    for (unsigned int i = 0; i < n; ++i)
+      if (component[i] == Layout::phase_field)
+        phi_local.push_back(i);
+    std::vector<double>         kappa_nodes(phi_local.size());
+    std::vector<Tensor<1, dim>> normal_nodes(phi_local.size());
+    std::vector<Tensor<1, dim>> face_traction(face_quadrature.size());
 
     // The mesh equation is tested with functions that vanish on the
     // fluid-solid interface, whose displacement rows are the solid's
@@ -1259,20 +1265,28 @@ namespace impinge
                         body);
 
         if (!solid && fc.curvature)
-          for (unsigned int q = 0; q < quadrature.size(); ++q)
-            {
-              kappa[q]        = 0.;
-              nodal_normal[q] = 0.;
-              for (unsigned int i = 0; i < n; ++i)
-                if (component[i] == Layout::phase_field)
+          {
+            // The nodal values are read once per cell: an entry of a
+            // ghosted Trilinos vector is found by a search of its map.
+            for (unsigned int a = 0; a < phi_local.size(); ++a)
+              {
+                const auto dof = local_dofs[phi_local[a]];
+                kappa_nodes[a] = curvature(dof);
+                for (unsigned int d = 0; d < dim; ++d)
+                  normal_nodes[a][d] = interface_normal[d](dof);
+              }
+            for (unsigned int q = 0; q < quadrature.size(); ++q)
+              {
+                kappa[q]        = 0.;
+                nodal_normal[q] = 0.;
+                for (unsigned int a = 0; a < phi_local.size(); ++a)
                   {
-                    const double N = fluid_fev.shape_value(i, q);
-                    kappa[q] += curvature(local_dofs[i]) * N;
-                    for (unsigned int d = 0; d < dim; ++d)
-                      nodal_normal[q][d] +=
-                        interface_normal[d](local_dofs[i]) * N;
+                    const double N = fluid_fev.shape_value(phi_local[a], q);
+                    kappa[q] += kappa_nodes[a] * N;
+                    nodal_normal[q] += N * normal_nodes[a];
                   }
-            }
+              }
+          }
 
         // Boundary faces of this cell that carry boundary terms.
         const auto faces =
@@ -1577,18 +1591,30 @@ namespace impinge
     std::vector<Tensor<1, dim>> fv_new(face_quadrature.size()),
       fv_old(face_quadrature.size()), fu_new(face_quadrature.size()),
       fu_old(face_quadrature.size()), t(face_quadrature.size());
+    std::vector<double> values_new(fe.n_dofs_per_cell()),
+      values_old(fe.n_dofs_per_cell());
+    const ArrayView<double> view_new = make_array_view(values_new),
+                            view_old = make_array_view(values_old);
 
     double ext = 0., abs = 0.;
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->is_locally_owned() && Geometry::is_solid(cell))
         {
           fev.reinit(cell);
-          fev[velocity].get_function_values(current, v_new);
-          fev[velocity].get_function_values(old, v_old);
+          // Read once per cell: an entry of a ghosted Trilinos vector is
+          // found by a search of its map.
+          cell->get_dof_values(current, values_new.begin(), values_new.end());
+          cell->get_dof_values(old, values_old.begin(), values_old.end());
+          fev[velocity].get_function_values_from_local_dof_values(view_new,
+                                                                  v_new);
+          fev[velocity].get_function_values_from_local_dof_values(view_old,
+                                                                  v_old);
           if (by_increment)
             {
-              fev[displacement].get_function_values(current, u_new);
-              fev[displacement].get_function_values(old, u_old);
+              fev[displacement].get_function_values_from_local_dof_values(
+                view_new, u_new);
+              fev[displacement].get_function_values_from_local_dof_values(
+                view_old, u_old);
             }
           weighted_values(body_force.get(),
                           fev.get_quadrature_points(),
@@ -1608,12 +1634,16 @@ namespace impinge
           for (const auto &[f, absorbing] : loaded_faces(cell, bc))
             {
               ffev.reinit(cell, f);
-              ffev[velocity].get_function_values(current, fv_new);
-              ffev[velocity].get_function_values(old, fv_old);
+              ffev[velocity].get_function_values_from_local_dof_values(view_new,
+                                                                       fv_new);
+              ffev[velocity].get_function_values_from_local_dof_values(view_old,
+                                                                       fv_old);
               if (by_increment)
                 {
-                  ffev[displacement].get_function_values(current, fu_new);
-                  ffev[displacement].get_function_values(old, fu_old);
+                  ffev[displacement].get_function_values_from_local_dof_values(
+                    view_new, fu_new);
+                  ffev[displacement].get_function_values_from_local_dof_values(
+                    view_old, fu_old);
                 }
               if (!absorbing)
                 weighted_values(traction.get(),
