@@ -515,11 +515,13 @@ namespace impinge
       prm.declare_entry(
         "Extrapolated initial guess",
         "true",
-        Patterns::Selection("true|false|always"),
+        Patterns::Selection("true|false|always|quadratic"),
         "true: with Time stepping/Scheme = BDF2, start each step from "
         "x_n + (dt/dt_prev) (x_n - x_{n-1}) instead of x_n, with the boundary "
-        "values of the new time; always: the same with every scheme; false: "
-        "from x_n.");
+        "values of the new time; always: the same with every scheme; "
+        "quadratic: with every scheme, from the quadratic through x_n, "
+        "x_{n-1} and x_{n-2} at the new time once three levels exist (the "
+        "linear guess before); false: from x_n.");
       prm.declare_entry("Verbose",
                         "false",
                         Patterns::Bool(),
@@ -578,7 +580,8 @@ namespace impinge
       max_line_search_steps      = prm.get_integer("Maximum line search steps");
       const std::string guess    = prm.get("Extrapolated initial guess");
       extrapolate                = guess != "false";
-      extrapolate_always         = guess == "always";
+      extrapolate_always         = guess == "always" || guess == "quadratic";
+      extrapolate_quadratic      = guess == "quadratic";
       verbose                    = prm.get_bool("Verbose");
       check_jacobian             = prm.get_bool("Check Jacobian");
       reuse_jacobian             = prm.get_bool("Reuse Jacobian");

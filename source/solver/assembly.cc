@@ -1139,12 +1139,17 @@ namespace impinge
         reduced_slots[i] = n_free++;
     const unsigned int n_reduced_slots = n == 44 ? 26 : n == 24 ? 16 : 0;
     // The slots of the phase field alone, for a cell on which v, u and p are
-    // all fixed (a prescribed velocity): the transport of phi.
-    std::vector<int> phi_slots(n, -1);
-    unsigned int     n_phi = 0;
+    // all fixed (a prescribed velocity): the transport of phi; and the
+    // local index of each phase-field DoF.
+    std::vector<int>          phi_slots(n, -1);
+    std::vector<unsigned int> phi_local;
+    unsigned int              n_phi = 0;
     for (unsigned int i = 0; i < n; ++i)
       if (component[i] == Layout::phase_field)
-        phi_slots[i] = n_phi++;
+        {
+          phi_slots[i] = n_phi++;
+          phi_local.push_back(i);
+        }
 
     const bool track_loads =
       !with_matrix && (has_solid || !prm.output.force_ids.empty());
@@ -1168,13 +1173,9 @@ namespace impinge
     std::vector<Tensor<1, dim>>          body(quadrature.size());
     std::vector<double>                  kappa(quadrature.size(), 0.);
     std::vector<Tensor<1, dim>>          nodal_normal(quadrature.size());
-    std::vector<unsigned int>            phi_local;
-    for (unsigned int i = 0; i < n; ++i)
-      if (component[i] == Layout::phase_field)
-        phi_local.push_back(i);
-    std::vector<double>         kappa_nodes(phi_local.size());
-    std::vector<Tensor<1, dim>> normal_nodes(phi_local.size());
-    std::vector<Tensor<1, dim>> face_traction(face_quadrature.size());
+    std::vector<double>                  kappa_nodes(phi_local.size());
+    std::vector<Tensor<1, dim>>          normal_nodes(phi_local.size());
+    std::vector<Tensor<1, dim>>          face_traction(face_quadrature.size());
 
     // The mesh equation is tested with functions that vanish on the
     // fluid-solid interface, whose displacement rows are the solid's

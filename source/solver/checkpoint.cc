@@ -265,16 +265,25 @@ namespace impinge
   {
     // The layout the mesh and the vectors were written for.
     a("format", c.format);
-    a.expect_format(c.format, CheckpointState().format);
+    // The previous layout lacks x_{n-2} and its step, and is read as well.
+    const bool two_levels = a.reading() && c.format == c.two_level_format;
+    if (!two_levels)
+      a.expect_format(c.format, CheckpointState().format);
     a("finite_element", c.fe_name);
     a("n_coarse_cells", c.n_coarse_cells);
     a("n_dofs", c.n_dofs);
     a("n_ranks", c.n_ranks);
     a("has_older", c.has_older);
+    if (!two_levels)
+      a("has_oldest", c.has_oldest);
     // The time loop.
     a("current_time", current_time);
     a("current_dt", current_dt);
     a("previous_dt", previous_dt);
+    if (!two_levels)
+      a("older_dt", older_dt);
+    else
+      older_dt = 0.;
     a("step_number", step_number);
     a("next_dt", c.next_dt);
     a("time_step_parameter", c.time_step_parameter);
@@ -309,13 +318,14 @@ namespace impinge
     const std::string  fresh = checkpoint_path(dir, ".new");
 
     CheckpointState c;
-    c.fe_name              = fe.get_name();
-    c.n_coarse_cells       = triangulation.n_cells(0);
-    c.n_dofs               = dofs.n_dofs();
-    c.n_ranks              = Utilities::MPI::n_mpi_processes(mpi_communicator);
-    c.has_older            = keeps_history() && previous_dt > 0.;
-    c.next_dt              = next_dt;
-    c.time_step_parameter  = prm.time_stepping.time_step;
+    c.fe_name             = fe.get_name();
+    c.n_coarse_cells      = triangulation.n_cells(0);
+    c.n_dofs              = dofs.n_dofs();
+    c.n_ranks             = Utilities::MPI::n_mpi_processes(mpi_communicator);
+    c.has_older           = keeps_history() && previous_dt > 0.;
+    c.has_oldest          = c.has_older && keeps_third_level() && older_dt > 0.;
+    c.next_dt             = next_dt;
+    c.time_step_parameter = prm.time_stepping.time_step;
     c.successful_since_cut = successful_since_cut;
     // Rank 0's file operations; a failure (a full disk) stops every rank
     // with its message rather than leaving the others at a barrier.
@@ -356,6 +366,8 @@ namespace impinge
     std::vector<const BlockVector *>                          levels{&current};
     if (c.has_older)
       levels.push_back(&older);
+    if (c.has_oldest)
+      levels.push_back(&oldest);
     transfer.prepare_for_serialization(levels);
     triangulation.save(fresh + "/mesh");
 
@@ -422,7 +434,7 @@ namespace impinge
                             ". A run resumes with the mesh and elements it "
                             "was started with.");
     };
-    if (c.format != CheckpointState().format)
+    if (c.format != CheckpointState().format && c.format != c.two_level_format)
       mismatch("the checkpoint format", c.format, CheckpointState().format);
     if (c.fe_name != fe.get_name())
       mismatch("the element (<Finite elements>)", c.fe_name, fe.get_name());
@@ -440,9 +452,12 @@ namespace impinge
 
     parallel::distributed::SolutionTransfer<dim, BlockVector> transfer(dofs);
     BlockVector older_owned(owned_partitioning, mpi_communicator);
+    BlockVector oldest_owned(owned_partitioning, mpi_communicator);
     std::vector<BlockVector *> levels{&owned_work};
     if (c.has_older)
       levels.push_back(&older_owned);
+    if (c.has_oldest)
+      levels.push_back(&oldest_owned);
     transfer.deserialize(levels);
     current = owned_work;
     old     = owned_work;
@@ -450,6 +465,10 @@ namespace impinge
       older = older_owned;
     else
       previous_dt = 0.; // BDF2 starts afresh, as after the first step
+    if (keeps_third_level() && c.has_oldest && previous_dt > 0.)
+      oldest = oldest_owned;
+    else
+      older_dt = 0.; // the quadratic guess waits for three levels
 
     // The step size to continue with: the controller's, or after a cut the
     // reduced one; a changed <Time stepping/Time step> takes effect.
@@ -516,7 +535,7 @@ namespace impinge
                             "> was written for " + what + " " + theirs +
                             ", this input gives " + ours + ".");
     };
-    if (c.format != CheckpointState().format)
+    if (c.format != CheckpointState().format && c.format != c.two_level_format)
       mismatch("the checkpoint format", c.format, CheckpointState().format);
     if (c.fe_name != fe.get_name())
       mismatch("the element (<Finite elements>)", c.fe_name, fe.get_name());
@@ -635,6 +654,8 @@ namespace impinge
       older = interpolated[1];
     else
       previous_dt = 0.; // BDF2 starts afresh, as after the first step
+    // The state of another run brings two levels at most.
+    older_dt = 0.;
 
     const StepQuantities q      = compute_step_quantities();
     stats.initial_energy        = q.kinetic_energy + q.elastic_energy;

@@ -240,20 +240,27 @@ namespace impinge
     // The time levels that survive: the current (= old) state, and x_{n-1}
     // when the steps keep a history (BDF2, or the extrapolated guess).
     const bool history = keeps_history() && previous_dt > 0.;
+    const bool third   = history && keeps_third_level() && older_dt > 0.;
     parallel::distributed::SolutionTransfer<dim, BlockVector> transfer(dofs);
     std::vector<const BlockVector *>                          levels{&current};
     if (history)
       levels.push_back(&older);
+    if (third)
+      levels.push_back(&oldest);
     transfer.prepare_for_coarsening_and_refinement(levels);
     triangulation.execute_coarsening_and_refinement();
 
     setup_dofs();
-    BlockVector older_owned;
+    BlockVector older_owned, oldest_owned;
     if (history)
       older_owned.reinit(owned_partitioning, mpi_communicator);
+    if (third)
+      oldest_owned.reinit(owned_partitioning, mpi_communicator);
     std::vector<BlockVector *> interpolated{&owned_work};
     if (history)
       interpolated.push_back(&older_owned);
+    if (third)
+      interpolated.push_back(&oldest_owned);
     transfer.interpolate(interpolated);
     // Hanging nodes and the boundary values of the current time.
     constraints.distribute(owned_work);
@@ -267,6 +274,11 @@ namespace impinge
         hanging.close();
         hanging.distribute(older_owned);
         older = older_owned;
+        if (third)
+          {
+            hanging.distribute(oldest_owned);
+            oldest = oldest_owned;
+          }
       }
 
     const StepQuantities after = compute_step_quantities();

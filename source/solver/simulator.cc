@@ -11,6 +11,7 @@
 
 #include <deal.II/numerics/vector_tools.h>
 
+#include <impinge/core/extrapolation.h>
 #include <impinge/geometry/mesh.h>
 #include <impinge/solver/block_preconditioner.h>
 #include <impinge/solver/functions.h>
@@ -338,6 +339,10 @@ namespace impinge
     old.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
     if (keeps_history())
       older.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
+    if (keeps_third_level())
+      oldest.reinit(owned_partitioning,
+                    relevant_partitioning,
+                    mpi_communicator);
     curvature.reinit(owned_partitioning,
                      relevant_partitioning,
                      mpi_communicator);
@@ -817,6 +822,7 @@ namespace impinge
                            "divergence-free fields did not converge."));
     current_time                             = 0.;
     previous_dt                              = 0.;
+    older_dt                                 = 0.;
     reference_residual                       = 0.;
     owned_work                               = current;
     owned_work.block(Layout::pressure_block) = 0.;
@@ -871,7 +877,17 @@ namespace impinge
         BlockVector  older_owned(owned_partitioning, mpi_communicator);
         older_owned = older;
         owned_work  = old;
-        owned_work.sadd(1. + r, -r, older_owned);
+        if (keeps_third_level() && older_dt > 0.)
+          {
+            const auto w =
+              quadratic_extrapolation_weights(dt, previous_dt, older_dt);
+            BlockVector oldest_owned(owned_partitioning, mpi_communicator);
+            oldest_owned = oldest;
+            owned_work *= w[0];
+            owned_work.add(w[1], older_owned, w[2], oldest_owned);
+          }
+        else
+          owned_work.sadd(1. + r, -r, older_owned);
         constraints.distribute(owned_work);
         current = owned_work;
       }
@@ -945,6 +961,11 @@ namespace impinge
       stats.first_step_residuals = residuals;
     if (keeps_history())
       {
+        if (keeps_third_level() && previous_dt > 0.)
+          {
+            oldest   = older;
+            older_dt = previous_dt;
+          }
         older       = old;
         previous_dt = dt;
       }

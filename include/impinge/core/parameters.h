@@ -273,7 +273,12 @@ namespace impinge
       /** The same extrapolation with the other schemes (theta, energy
        * conserving); `Extrapolated initial guess = always`. */
       bool extrapolate_always = false;
-      bool verbose            = false;
+      /** With `Extrapolated initial guess = quadratic`: like always, from
+       * the quadratic through the last three levels once there are three;
+       * the guess's error is then third order in the step instead of
+       * second. */
+      bool extrapolate_quadratic = false;
+      bool verbose               = false;
       /** Compare the Jacobian's action on each update with a finite
        * difference of the residual, per block: a diagnostic for a Newton
        * iteration that converges only linearly. */

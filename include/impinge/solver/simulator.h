@@ -43,14 +43,18 @@ namespace impinge
    * layout it was written for and the time loop's locals. */
   struct CheckpointState
   {
-    std::string  format = "impinge-checkpoint-3";
-    std::string  fe_name;
-    unsigned int n_coarse_cells = 0;
-    std::size_t  n_dofs         = 0;
-    unsigned int n_ranks        = 0;
+    std::string format = "impinge-checkpoint-4";
+    /** The layout before x_{n-2} was stored, still read. */
+    static constexpr const char *two_level_format = "impinge-checkpoint-3";
+    std::string                  fe_name;
+    unsigned int                 n_coarse_cells = 0;
+    std::size_t                  n_dofs         = 0;
+    unsigned int                 n_ranks        = 0;
     /** Whether x_{n-1} (BDF2 history) is stored beside x_n. */
-    bool   has_older = false;
-    double next_dt   = 0.; ///< the step size of the next step [s]
+    bool has_older = false;
+    /** Whether x_{n-2} (the quadratic guess) is stored as well. */
+    bool   has_oldest = false;
+    double next_dt    = 0.; ///< the step size of the next step [s]
     /** <Time stepping/Time step> of the run that wrote it [s]. */
     double       time_step_parameter  = 0.;
     unsigned int successful_since_cut = 0;
@@ -502,6 +506,7 @@ namespace impinge
     BlockVector current;    ///< ghosted x_{n+1} (Newton iterate)
     BlockVector old;        ///< ghosted x_n
     BlockVector older;      ///< ghosted x_{n-1}, if keeps_history()
+    BlockVector oldest;     ///< ghosted x_{n-2}, if keeps_third_level()
     BlockVector owned_work; ///< owned scratch vector
     /** Ghosted kappa_h [1/m] and nodal unit normal n_h = grad phi / |grad
      * phi| [-] in the phase-field block (compute_curvature). */
@@ -626,6 +631,7 @@ namespace impinge
     double current_time = 0.;
     double current_dt   = 0.;
     double previous_dt  = 0.; ///< t_n - t_{n-1}; 0: no history
+    double older_dt     = 0.; ///< t_{n-1} - t_{n-2}; 0: no x_{n-2}
     /** Whether x_{n-1} and t_n - t_{n-1} are kept from step to step: BDF2
      * needs them, and so does the extrapolated guess of the other schemes
      * (`Newton/Extrapolated initial guess = always`). */
@@ -634,6 +640,13 @@ namespace impinge
     {
       return prm.time_stepping.scheme == TimeScheme::bdf2 ||
              prm.newton.extrapolate_always;
+    }
+    /** Whether x_{n-2} and t_{n-1} - t_{n-2} are kept too, for the
+     * quadratic guess (`Newton/Extrapolated initial guess = quadratic`). */
+    bool
+    keeps_third_level() const
+    {
+      return prm.newton.extrapolate_quadratic;
     }
     unsigned int step_number      = 0;
     unsigned int output_count     = 0;
