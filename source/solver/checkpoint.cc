@@ -13,6 +13,7 @@
 #include <impinge/geometry/mesh.h>
 #include <impinge/solver/simulator.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -274,8 +275,6 @@ namespace impinge
     a("n_dofs", c.n_dofs);
     a("n_ranks", c.n_ranks);
     a("has_older", c.has_older);
-    if (!two_levels)
-      a("has_oldest", c.has_oldest);
     // The time loop.
     a("current_time", current_time);
     a("current_dt", current_dt);
@@ -318,14 +317,13 @@ namespace impinge
     const std::string  fresh = checkpoint_path(dir, ".new");
 
     CheckpointState c;
-    c.fe_name             = fe.get_name();
-    c.n_coarse_cells      = triangulation.n_cells(0);
-    c.n_dofs              = dofs.n_dofs();
-    c.n_ranks             = Utilities::MPI::n_mpi_processes(mpi_communicator);
-    c.has_older           = keeps_history() && previous_dt > 0.;
-    c.has_oldest          = c.has_older && keeps_third_level() && older_dt > 0.;
-    c.next_dt             = next_dt;
-    c.time_step_parameter = prm.time_stepping.time_step;
+    c.fe_name              = fe.get_name();
+    c.n_coarse_cells       = triangulation.n_cells(0);
+    c.n_dofs               = dofs.n_dofs();
+    c.n_ranks              = Utilities::MPI::n_mpi_processes(mpi_communicator);
+    c.has_older            = keeps_history() && previous_dt > 0.;
+    c.next_dt              = next_dt;
+    c.time_step_parameter  = prm.time_stepping.time_step;
     c.successful_since_cut = successful_since_cut;
     // Rank 0's file operations; a failure (a full disk) stops every rank
     // with its message rather than leaving the others at a barrier.
@@ -366,7 +364,8 @@ namespace impinge
     std::vector<const BlockVector *>                          levels{&current};
     if (c.has_older)
       levels.push_back(&older);
-    if (c.has_oldest)
+    // x_{n-2} is kept (older_dt > 0) only for the quadratic guess.
+    if (c.has_older && older_dt > 0.)
       levels.push_back(&oldest);
     transfer.prepare_for_serialization(levels);
     triangulation.save(fresh + "/mesh");
@@ -456,7 +455,8 @@ namespace impinge
     std::vector<BlockVector *> levels{&owned_work};
     if (c.has_older)
       levels.push_back(&older_owned);
-    if (c.has_oldest)
+    const bool has_oldest = c.has_older && older_dt > 0.;
+    if (has_oldest)
       levels.push_back(&oldest_owned);
     transfer.deserialize(levels);
     current = owned_work;
@@ -465,7 +465,7 @@ namespace impinge
       older = older_owned;
     else
       previous_dt = 0.; // BDF2 starts afresh, as after the first step
-    if (keeps_third_level() && c.has_oldest && previous_dt > 0.)
+    if (keeps_third_level() && has_oldest && previous_dt > 0.)
       oldest = oldest_owned;
     else
       older_dt = 0.; // the quadratic guess waits for three levels
@@ -570,7 +570,9 @@ namespace impinge
                        owned_blocks,
                        relevant_blocks);
     }
-    std::vector<BlockVector> levels(c.has_older ? 2 : 1,
+    // The levels as stored (x_{n-2} too after a quadratic guess); two at
+    // most are taken over.
+    std::vector<BlockVector> levels(c.has_older ? (older_dt > 0. ? 3 : 2) : 1,
                                     BlockVector(owned_blocks,
                                                 mpi_communicator));
     {
@@ -581,6 +583,7 @@ namespace impinge
         source_dofs);
       transfer.deserialize(targets);
     }
+    levels.resize(std::min<std::size_t>(levels.size(), 2));
 
     // This mesh's locally owned DoFs, each at its support point in the
     // reference configuration: every field is continuous (one FE_Q system

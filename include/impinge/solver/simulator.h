@@ -51,10 +51,8 @@ namespace impinge
     std::size_t                  n_dofs         = 0;
     unsigned int                 n_ranks        = 0;
     /** Whether x_{n-1} (BDF2 history) is stored beside x_n. */
-    bool has_older = false;
-    /** Whether x_{n-2} (the quadratic guess) is stored as well. */
-    bool   has_oldest = false;
-    double next_dt    = 0.; ///< the step size of the next step [s]
+    bool   has_older = false;
+    double next_dt   = 0.; ///< the step size of the next step [s]
     /** <Time stepping/Time step> of the run that wrote it [s]. */
     double       time_step_parameter  = 0.;
     unsigned int successful_since_cut = 0;
