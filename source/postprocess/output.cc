@@ -144,30 +144,30 @@ namespace impinge
     std::vector<double>              phi(quadrature.size());
     std::vector<Tensor<1, dim>>      u(quadrature.size());
     std::vector<Tensor<2, dim>>      grad_u(quadrature.size());
-    std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
-    std::vector<double>                  cell_values(fe.n_dofs_per_cell());
-    const ArrayView<double> cell_view  = make_array_view(cell_values);
-    const auto              undeformed = [&](const auto &cell) {
-      cell->get_dof_indices(local_dofs);
-      for (unsigned int i = 0; i < local_dofs.size(); ++i)
-        {
-          const unsigned int c = fe.system_to_component_index(i).first;
-          if (c >= Layout::displacement && c < Layout::pressure &&
-              state(local_dofs[i]) != 0.)
-            return false;
-        }
-      return true;
-    };
+    const unsigned int               n = fe.n_dofs_per_cell();
+    std::vector<double>              cell_values(n);
+    const ArrayView<double>          cell_view = make_array_view(cell_values);
+    std::vector<double>              values;
+    relevant_values(state, values);
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->is_locally_owned() && !Geometry::is_solid(cell))
         {
-          if (skip_undeformed && undeformed(cell))
+          const unsigned int *relevant = relevant_dofs_of(cell);
+          for (unsigned int i = 0; i < n; ++i)
+            cell_values[i] = values[relevant[i]];
+          bool undeformed = skip_undeformed;
+          for (unsigned int i = 0; i < n && undeformed; ++i)
+            {
+              const unsigned int c = fe.system_to_component_index(i).first;
+              undeformed           = !(c >= Layout::displacement &&
+                             c < Layout::pressure && cell_values[i] != 0.);
+            }
+          if (undeformed)
             {
               visit(1., 0., 0.);
               continue;
             }
           fev.reinit(cell);
-          cell->get_dof_values(state, cell_values.begin(), cell_values.end());
           fev[phase].get_function_values_from_local_dof_values(cell_view, phi);
           fev[displacement].get_function_values_from_local_dof_values(cell_view,
                                                                       u);

@@ -1167,15 +1167,20 @@ namespace impinge
 
     std::vector<types::global_dof_index> local_dofs(n);
     std::vector<double>                  x(n), x_old(n), x_older(n);
-    Vector<double>                       cell_rhs(n);
-    FullMatrix<double>                   cell_matrix(n, n);
-    std::vector<double>                  R(n);
-    std::vector<Tensor<1, dim>>          body(quadrature.size());
-    std::vector<double>                  kappa(quadrature.size(), 0.);
-    std::vector<Tensor<1, dim>>          nodal_normal(quadrature.size());
-    std::vector<double>                  kappa_nodes(phi_local.size());
-    std::vector<Tensor<1, dim>>          normal_nodes(phi_local.size());
-    std::vector<Tensor<1, dim>>          face_traction(face_quadrature.size());
+    std::vector<double> current_values, old_values, older_values;
+    relevant_values(current, current_values);
+    relevant_values(old, old_values);
+    if (ctx.bdf2)
+      relevant_values(older, older_values);
+    Vector<double>              cell_rhs(n);
+    FullMatrix<double>          cell_matrix(n, n);
+    std::vector<double>         R(n);
+    std::vector<Tensor<1, dim>> body(quadrature.size());
+    std::vector<double>         kappa(quadrature.size(), 0.);
+    std::vector<Tensor<1, dim>> nodal_normal(quadrature.size());
+    std::vector<double>         kappa_nodes(phi_local.size());
+    std::vector<Tensor<1, dim>> normal_nodes(phi_local.size());
+    std::vector<Tensor<1, dim>> face_traction(face_quadrature.size());
 
     // The mesh equation is tested with functions that vanish on the
     // fluid-solid interface, whose displacement rows are the solid's
@@ -1250,14 +1255,15 @@ namespace impinge
         FEValues<dim> &cv    = solid ? fev : fluid_fev;
         cv.reinit(cell);
         cell->get_dof_indices(local_dofs);
+        const unsigned int *relevant = relevant_dofs_of(cell);
         for (unsigned int i = 0; i < n; ++i)
           {
-            x[i]     = current(local_dofs[i]);
-            x_old[i] = old(local_dofs[i]);
+            x[i]     = current_values[relevant[i]];
+            x_old[i] = old_values[relevant[i]];
           }
         if (ctx.bdf2)
           for (unsigned int i = 0; i < n; ++i)
-            x_older[i] = older(local_dofs[i]);
+            x_older[i] = older_values[relevant[i]];
         weighted_values(body_force.get(),
                         cv.get_quadrature_points(),
                         current_time,
@@ -1346,8 +1352,7 @@ namespace impinge
           if (!solid && has_solid)
             for (unsigned int i = 0; i < n; ++i)
               if (component[i] >= Layout::displacement &&
-                  component[i] < Layout::pressure &&
-                  solid_dof[locally_relevant.index_within_set(local_dofs[i])])
+                  component[i] < Layout::pressure && solid_dof[relevant[i]])
                 Rs[i] = 0.;
         };
 
@@ -1485,10 +1490,8 @@ namespace impinge
               for (unsigned int i = 0; i < n; ++i)
                 if (component[i] < Layout::displacement)
                   {
-                    const char kind =
-                      load_dof[locally_relevant.index_within_set(
-                        local_dofs[i])];
-                    const unsigned int d = component[i];
+                    const char         kind = load_dof[relevant[i]];
+                    const unsigned int d    = component[i];
                     if ((kind & LoadDof::interface) && solid)
                       {
                         loads.on_solid[d] += R[i];

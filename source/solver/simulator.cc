@@ -180,6 +180,46 @@ namespace impinge
   }
 
   void
+  Simulator::relevant_values(const BlockVector   &ghosted,
+                             std::vector<double> &values) const
+  {
+    values.resize(locally_relevant.n_elements());
+    if (relevant_storage.empty())
+      {
+        relevant_storage.reserve(locally_relevant.n_elements());
+        for (unsigned int b = 0; b < ghosted.n_blocks(); ++b)
+          {
+            const Epetra_BlockMap &map =
+              ghosted.block(b).trilinos_vector().Map();
+            for (const auto i : relevant_partitioning[b])
+              {
+                const int lid =
+                  map.LID(static_cast<TrilinosWrappers::types::int_type>(i));
+                AssertThrow(lid >= 0,
+                            ExcMessage("A locally relevant DoF is missing from "
+                                       "a ghosted vector's map."));
+                relevant_storage.push_back(lid);
+              }
+          }
+      }
+    // Blocks follow each other in the global numbering, so that the
+    // relevant DoFs of block b come after those of blocks 0 to b-1.
+    std::size_t k = 0;
+    for (unsigned int b = 0; b < ghosted.n_blocks(); ++b)
+      {
+        const Epetra_MultiVector &v = ghosted.block(b).trilinos_vector();
+        AssertThrow(static_cast<std::size_t>(v.MyLength()) ==
+                      relevant_partitioning[b].n_elements(),
+                    ExcMessage("relevant_values() reads a vector with the "
+                               "locally relevant entries (ghosted)."));
+        const double *data = v[0];
+        for (std::size_t j = 0; j < relevant_partitioning[b].n_elements();
+             ++j, ++k)
+          values[k] = data[relevant_storage[k]];
+      }
+  }
+
+  void
   Simulator::setup_dofs()
   {
     dofs.distribute_dofs(fe);
@@ -202,6 +242,22 @@ namespace impinge
     // mesh equation, the coarse side's row would sum the mesh equation and
     // the kinematic rows condensed into it, and v there would follow
     // neither.
+    relevant_storage.clear();
+    {
+      const unsigned int                   n = fe.n_dofs_per_cell();
+      std::vector<types::global_dof_index> local_dofs(n);
+      cell_relevant_dofs.assign(std::size_t(triangulation.n_active_cells()) * n,
+                                numbers::invalid_unsigned_int);
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (!cell->is_artificial())
+          {
+            cell->get_dof_indices(local_dofs);
+            unsigned int *k = cell_relevant_dofs.data() +
+                              std::size_t(cell->active_cell_index()) * n;
+            for (unsigned int i = 0; i < n; ++i)
+              k[i] = locally_relevant.index_within_set(local_dofs[i]);
+          }
+    }
     solid_dof.assign(locally_relevant.n_elements(), 0);
     {
       std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());

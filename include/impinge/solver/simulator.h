@@ -588,6 +588,30 @@ namespace impinge
     /** For each locally relevant DoF (index within locally_relevant):
      * whether it belongs to a solid cell. */
     std::vector<char> solid_dof;
+    /** For each cell that is not artificial, at active_cell_index() times
+     * the DoFs per cell: the indices within locally_relevant of its DoFs.
+     * Set with solid_dof. */
+    std::vector<unsigned int> cell_relevant_dofs;
+    /** For each locally relevant DoF: its position in the storage of its
+     * block of a ghosted vector. Built from the vectors' Epetra maps on
+     * first use after setup_dofs(). */
+    mutable std::vector<int> relevant_storage;
+    /** The values of a ghosted vector at the locally relevant DoFs, in the
+     * order of locally_relevant. An entry of a ghosted Trilinos vector read
+     * by its global index costs a search of the Epetra map, and a cell's
+     * assembly would read each DoF once for every cell around it: the
+     * assembly reads its cells' values from this copy instead. */
+    void
+    relevant_values(const BlockVector   &ghosted,
+                    std::vector<double> &values) const;
+    /** The indices within locally_relevant of @p cell's DoFs. */
+    const unsigned int *
+    relevant_dofs_of(
+      const typename dealii::DoFHandler<dim>::active_cell_iterator &cell) const
+    {
+      return cell_relevant_dofs.data() +
+             std::size_t(cell->active_cell_index()) * fe.n_dofs_per_cell();
+    }
     /** Hold the solid at rest (v = u = 0) whatever the coupling: set while
      * the initial velocity is projected. */
     bool hold_solid = false;
