@@ -16,7 +16,9 @@
 // at rest and its volume is conserved. The same case one-way coupled (the
 // fluid on a rigid wall writing its wall traction, then the solid alone
 // under it, read back from the file) gives the same support force and
-// settlement.
+// settlement, and the recorded history, read by a separate solid-only run
+// of its own parameter file, settles a substrate twice as stiff by half as
+// much.
 
 #include <deal.II/base/numbers.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -214,5 +216,57 @@ main(int argc, char **argv)
                      1e-3 * (weight_l + weight_s) &&
                    std::abs(u_top - settlement) < 1e-3 * settlement)
           << '\n';
+
+      // The recorded history also drives a separate solid-only run of its
+      // own parameter file: here a substrate twice as stiff, which settles
+      // half as far under the same liquid.
+      {
+        std::ostringstream text;
+        text << "subsection Geometry\n"
+             << "  set Coordinate system = "
+             << (axi ? "axisymmetric" : "planar") << "\n"
+             << "  set Width = 0.25\n  set Solid height = 1\n"
+             << "  set Fluid region = false\n"
+             << "  set Coarse cell size = 0.25\nend\n"
+             << "subsection Solid\n  set Density = 2000\n"
+             << "  set Young's modulus = 2e9\n  set Poisson ratio = 0.3\n"
+             << "end\n"
+             << "subsection Physics\n  set Gravity = 0, -10\nend\n"
+             << "subsection Time stepping\n  set Scheme = theta\n"
+             << "  set Theta = 1\n  set Time step = 1\n"
+             << "  set CFL number = 0\n  set End time = 4\nend\n"
+             << "subsection Mesh refinement\n"
+             << "  set Initial global refinements = 1\n"
+             << "  set Maximum level = 1\nend\n"
+             << "subsection Linear solver\n  set Method = direct\nend\n"
+             << "subsection Boundary conditions\n"
+             << "  set Roller = 0, 3\n  set Fixed = 2\n  set Traction = 1\n"
+             << "  set Traction file = " << fluid.output.directory
+             << "/wall_traction.csv\nend\n"
+             << "subsection Output\n"
+             << "  set Directory = output_fsi_hydrostatic_solid_only\n"
+             << "  set Progress = false\nend\n";
+        Parameters::All  p;
+        ParameterHandler h;
+        p.read_from_string(text.str(), h);
+        Simulator separate(p, MPI_COMM_WORLD);
+        separate.run();
+        const double stiff_support =
+          separate.statistics().last.loads.support[1];
+        const double stiff_u_top      = surface_displacement(separate);
+        const double stiff_settlement = 0.5 * settlement;
+        out << "  one-way, separate solid-only run from the file, E doubled: "
+               "support force / total weight: "
+            << std::fixed << std::setprecision(6)
+            << stiff_support / (weight_l + weight_s)
+            << ", settlement / closed form: " << std::setprecision(4)
+            << stiff_u_top / stiff_settlement << std::defaultfloat
+            << std::setprecision(3) << ", both within 1e-3: "
+            << check(std::abs(stiff_support - weight_l - weight_s) <
+                       1e-3 * (weight_l + weight_s) &&
+                     std::abs(stiff_u_top - stiff_settlement) <
+                       1e-3 * stiff_settlement)
+            << '\n';
+      }
     }
 }
