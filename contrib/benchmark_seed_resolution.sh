@@ -15,7 +15,7 @@
 # and the two ratios. Needs Debian's openfoam package (v1912); about 30 min
 # with the whole band. Work directory: $BENCHMARK_DIR, default
 # $IMPINGE_BUILD/benchmark_seed_resolution.
-set -e
+set -eo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 level="${1:-7}"
 extra="${2:-}"
