@@ -260,16 +260,15 @@ namespace impinge
     }
     solid_dof.assign(locally_relevant.n_elements(), 0);
     {
-      std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
       std::vector<types::global_dof_index> face_dofs(fe.n_dofs_per_face());
       for (const auto &cell : dofs.active_cell_iterators())
         if (!cell->is_artificial())
           {
             if (Geometry::is_solid(cell))
               {
-                cell->get_dof_indices(local_dofs);
-                for (const auto i : local_dofs)
-                  solid_dof[locally_relevant.index_within_set(i)] = 1;
+                const unsigned int *relevant = relevant_dofs_of(cell);
+                for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+                  solid_dof[relevant[i]] = 1;
               }
             else
               for (const auto f : cell->face_indices())
@@ -287,7 +286,6 @@ namespace impinge
     // consistent loads on the solid.
     load_dof.assign(locally_relevant.n_elements(), 0);
     {
-      std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
       std::vector<types::global_dof_index> face_dofs(fe.n_dofs_per_face());
       for (const auto &cell : dofs.active_cell_iterators())
         if (!cell->is_artificial())
@@ -295,13 +293,10 @@ namespace impinge
             const bool solid = Geometry::is_solid(cell);
             if (!solid)
               {
-                cell->get_dof_indices(local_dofs);
-                for (const auto i : local_dofs)
-                  {
-                    const auto k = locally_relevant.index_within_set(i);
-                    if (solid_dof[k])
-                      load_dof[k] |= LoadDof::interface;
-                  }
+                const unsigned int *relevant = relevant_dofs_of(cell);
+                for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+                  if (solid_dof[relevant[i]])
+                    load_dof[relevant[i]] |= LoadDof::interface;
               }
             // The DoFs on fluid-solid faces from both sides: a hanging node
             // of the finer side belongs to its cells only, and its residual
