@@ -492,4 +492,30 @@ main(int argc, char **argv)
               "NO")
         << std::endl;
   }
+
+  // The wetting gradient meets the wall at the contact angle, measured
+  // through the liquid (G points into it), keeps the tangential direction,
+  // leaves 90 degrees alone and a corner's zero at zero.
+  {
+    using FluidKernels::wetting_gradient;
+    const Tensor<1, dim> nu({0., -1.}), G_t({-0.3, 0.});
+    bool                 angle = true;
+    for (const double degrees : {30., 60., 120., 150.})
+      {
+        const double         theta = degrees * numbers::PI / 180.;
+        const Tensor<1, dim> G =
+          wetting_gradient(G_t, nu, std::cos(theta) / std::sin(theta));
+        const Tensor<1, dim> n = G / G.norm();
+        angle = angle && std::abs(n * nu - std::cos(theta)) < 1e-14 &&
+                std::abs(n[0] + std::sin(theta)) < 1e-14;
+      }
+    out << "wetting gradient: n . nu = cos theta with the wall's tangent "
+           "kept: "
+        << (angle ? "yes" : "NO") << ", 90 degrees unchanged: "
+        << (wetting_gradient(G_t, nu, 0.) == G_t ? "yes" : "NO")
+        << ", zero at a corner: "
+        << (wetting_gradient(Tensor<1, dim>(), nu, 1.).norm() == 0. ? "yes" :
+                                                                      "NO")
+        << std::endl;
+  }
 }

@@ -31,57 +31,6 @@ using namespace dealii;
 using namespace impinge;
 using impinge_tests::check;
 
-namespace
-{
-  std::string
-  input(const bool         gravity,
-        const unsigned int level,
-        const double       dt,
-        const double       end_time)
-  {
-    std::ostringstream s;
-    s << "subsection Geometry\n"
-      << "  set Coordinate system = axisymmetric\n"
-      << "  set Width = 2.5e-3\n  set Fluid height = 2.5e-3\n"
-      << "  set Solid height = 1e-3\n  set Solid region = true\n"
-      << "  set Coarse cell size = 2.5e-4\nend\n"
-      << "subsection Solid\n  set Density = 2000\n"
-      << "  set Young's modulus = 1e8\n  set Poisson ratio = 0.3\nend\n"
-      << "subsection Physics\n"
-      << "  set Gravity = 0, " << (gravity ? -10 : 0) << "\n"
-      << "  set Coupling = two-way\n  set Reference length = 1e-3\n"
-      << "  set Reference velocity = 0.07\n"
-      << "  set Reference pressure = 140\nend\n"
-      << "subsection Fluid\n"
-      << "  set Liquid density = 1000\n  set Liquid viscosity = 1\n"
-      << "  set Gas density = 1\n  set Gas viscosity = 0.01\n"
-      << "  set Surface tension = 0.07\n"
-      << "  set Surface tension treatment = semi-implicit\n"
-      << "  set Surface force = curvature\n"
-      << "  set Density-scaled surface force = true\n"
-      << "  set Mesh motion = harmonic\n  set Phase field limiter = true\n"
-      << "  set Mobility = 1e-3\n  set Curvature tail threshold = 1e-3\nend\n"
-      << "subsection Time stepping\n  set Scheme = theta\n  set Theta = 1\n"
-      << "  set Time step = " << dt << "\n  set CFL number = 0\n"
-      << "  set End time = " << end_time << "\nend\n"
-      << "subsection Mesh refinement\n"
-      << "  set Initial global refinements = 0\n"
-      << "  set Maximum level = " << level << "\n"
-      << "  set Interface refinement = true\n"
-      << "  set Refinement interval = 5\nend\n"
-      << "subsection Linear solver\n  set Method = direct\nend\n"
-      << "subsection Newton\n  set Extrapolated initial guess = always\n"
-      << "  set Reuse Jacobian = true\nend\n"
-      << "subsection Boundary conditions\n  set Roller = 0, 3, 5\n"
-      << "  set Fixed = 2\n  set Open = 4\nend\n"
-      << "subsection Initial conditions\n  set Drop radius = 1e-3\n"
-      << "  set Drop center = 0, 0\n  set Drop velocity = 0, 0\nend\n"
-      << "subsection Output\n  set Directory = output_sessile_drop\n"
-      << "  set Progress = false\nend\n";
-    return s.str();
-  }
-} // namespace
-
 int
 main(int argc, char **argv)
 {
@@ -97,7 +46,8 @@ main(int argc, char **argv)
     {
       Parameters::All  parameters;
       ParameterHandler prm;
-      parameters.read_from_string(input(false, level, 1e-4, 1e-3), prm);
+      parameters.read_from_string(
+        impinge_tests::sessile_drop_input(false, level, 1e-4, 1e-3), prm);
       Simulator sim(parameters, MPI_COMM_WORLD);
       sim.run();
       const auto &q     = sim.statistics().last;
@@ -122,7 +72,8 @@ main(int argc, char **argv)
   {
     Parameters::All  parameters;
     ParameterHandler prm;
-    parameters.read_from_string(input(true, 2, 5e-4, 0.015), prm);
+    parameters.read_from_string(
+      impinge_tests::sessile_drop_input(true, 2, 5e-4, 0.015), prm);
     Simulator sim(parameters, MPI_COMM_WORLD);
     sim.run();
     const auto  &q = sim.statistics().last;

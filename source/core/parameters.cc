@@ -1059,10 +1059,11 @@ namespace impinge
                         Patterns::Double(0.),
                         "R of a liquid drop (sphere in axisymmetric, circle "
                         "in planar) [m]; 0: no drop.");
-      prm.declare_entry("Drop center",
-                        "0, 0",
-                        Patterns::List(Patterns::Double(), dim, dim),
-                        "Centre of the drop [m].");
+      prm.declare_entry(
+        "Drop center",
+        "0, 0",
+        Patterns::List(Patterns::Double(), dim, dim),
+        "Centre of the drop [m]; below the wall (y < 0) the drop is the cap above it, a sessile drop of contact angle theta at y = -R cos theta.");
       prm.declare_entry("Drop velocity",
                         "0, 0",
                         Patterns::List(Patterns::Double(), dim, dim),
@@ -1156,11 +1157,13 @@ namespace impinge
                       "'" + phase_field + "' (with the constants '" +
                         phase_field_constants + "') cannot be parsed.");
         }
-      // A drop may touch the wall (a sessile drop has its centre on it),
-      // but its centre must be in the fluid.
-      if (drop_radius > 0. && drop_center[1] < 0.)
+      // A drop may sit on the wall (a sessile drop of contact angle theta
+      // has its centre at y = -R cos theta), but part of it must be in the
+      // fluid.
+      if (drop_radius > 0. && drop_center[1] <= -drop_radius)
         input_error("Initial conditions/Drop center",
-                    "puts the drop's centre below y = 0, inside the wall.");
+                    "puts the whole drop below y = 0, inside the wall (the "
+                    "centre must lie above y = -<Drop radius>).");
     }
 
 
@@ -1246,6 +1249,18 @@ namespace impinge
         "profile distance epsilon ln(phi / (1 - phi)) of their phi [-]. In "
         "the tails phi is set by numerical diffusion and transport, not by "
         "the profile. 0: the profile distance everywhere.");
+      prm.declare_entry(
+        "Contact angle",
+        "90",
+        Patterns::Double(0., 180.),
+        "Static contact angle of the interface on the walls (no-slip and "
+        "slip boundaries and the faces shared with the solid), measured "
+        "through the liquid, in (0, 180) [degrees]. The curvature form sets "
+        "the nodal normal where the interface meets a wall to n . nu = "
+        "cos theta (nu the wall's outward normal), which the phase field "
+        "then meets as its natural boundary condition; the contact line "
+        "pulls the solid with sigma sin theta. Other than 90 needs <Surface "
+        "force> = curvature.");
       prm.declare_entry("Interface thickness",
                         "0",
                         Patterns::Double(0.),
@@ -1370,6 +1385,7 @@ namespace impinge
       density_scaled_surface_force =
         prm.get_bool("Density-scaled surface force");
       curvature_tail_threshold   = prm.get_double("Curvature tail threshold");
+      contact_angle              = prm.get_double("Contact angle");
       interface_thickness        = prm.get_double("Interface thickness");
       interface_thickness_factor = prm.get_double("Interface thickness factor");
       mobility                   = prm.get_double("Mobility");
@@ -1427,6 +1443,14 @@ namespace impinge
         input_error("Fluid/Liquid viscosity", "must be positive.");
       if (gas_viscosity <= 0.)
         input_error("Fluid/Gas viscosity", "must be positive.");
+      if (!(contact_angle > 0. && contact_angle < 180.))
+        input_error("Fluid/Contact angle",
+                    "must lie strictly between 0 and 180 degrees.");
+      if (contact_angle != 90. && !curvature_surface_force)
+        input_error("Fluid/Contact angle",
+                    "other than 90 degrees needs <Fluid/Surface force> = "
+                    "curvature: the stress form has no nodal normal to carry "
+                    "it.");
       if (interface_thickness == 0. && interface_thickness_factor <= 0.)
         input_error("Fluid/Interface thickness factor",
                     "must be positive when <Fluid/Interface thickness> = 0.");

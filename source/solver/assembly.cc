@@ -59,6 +59,7 @@ namespace impinge
       double gamma;          ///< regularisation velocity [m/s]
       double delta;          ///< regularisation of |grad phi| [1/m]
       double pull_delta;     ///< regularisation of the contact-line pull [1/m]
+      double pull_factor;    ///< sin theta: the normal part of the pull [-]
       bool   supg;
       double grad_div;   ///< [-]
       double backflow;   ///< [-]
@@ -697,7 +698,15 @@ namespace impinge
           const Number           g_n = grad_x_phi * n_hat;
           for (unsigned int k = 0; k < dim; ++k)
             g_t[k] -= g_n * n_hat[k];
-          Number pull = contact_line_pull(g_t, fc.sigma, fc.pull_delta);
+          // With the contact angle theta the interface meets the face at
+          // theta and |g_t| is |grad phi| sin theta, so that sigma |g_t|
+          // integrates to sigma along the face whatever theta; the normal
+          // part of the line force is sigma sin theta. Its tangential part,
+          // sigma cos theta, is Young's balance with the solid's surface
+          // energies, which the model does not carry: the solid takes the
+          // normal part only.
+          Number pull =
+            fc.pull_factor * contact_line_pull(g_t, fc.sigma, fc.pull_delta);
           // The density-scaled force has the pull sigma w(phi) |grad_t phi|,
           // whose integral along the face is sigma again.
           if (fc.density_scaled)
@@ -988,6 +997,9 @@ namespace impinge
       c.gamma           = gamma;
       c.delta           = 1e-3 / epsilon;
       c.pull_delta      = 1e-6 / epsilon;
+      c.pull_factor     = f.contact_angle == 90. ?
+                            1. :
+                            std::sin(f.contact_angle * numbers::PI / 180.);
       c.supg            = f.supg;
       c.grad_div        = f.grad_div;
       c.backflow        = f.backflow;

@@ -94,6 +94,21 @@ namespace impinge
     std::array<Vector<double>, 3> cell_wall;
     for (auto &w : cell_wall)
       w.reinit(n);
+    // A contact angle other than 90 degrees turns the normal at the
+    // contact line towards the wall (FluidKernels::wetting_gradient), which
+    // needs the side of the wall: the sum of the outward unit normals of
+    // the wall faces (not the axis) at each node.
+    const double theta = prm.fluid.contact_angle * numbers::PI / 180.;
+    const double cot_theta =
+      prm.fluid.contact_angle == 90. ? 0. : std::cos(theta) / std::sin(theta);
+    std::array<BlockVector, dim>    wall_side;
+    std::array<Vector<double>, dim> cell_wall_side;
+    if (cot_theta != 0.)
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          wall_side[d].reinit(owned_partitioning, mpi_communicator);
+          cell_wall_side[d].reinit(n);
+        }
     const auto  &bc             = prm.boundary_conditions;
     const double axis_tolerance = 1e-10 * coarse_cell_edge;
     // 0: not a wall, 1: wall, 2: axis.
@@ -117,13 +132,17 @@ namespace impinge
           bool on_wall = false;
           for (auto &w : cell_wall)
             w = 0.;
+          for (auto &w : cell_wall_side)
+            w = 0.;
           for (const auto f : cell->face_indices())
             if (const int kind = wall_kind(cell, f); kind > 0)
               {
-                // Straight faces: nu from the edge (2-D).
+                // Straight faces: nu from the edge (2-D), turned outward.
                 const Tensor<1, dim> t =
                   cell->face(f)->vertex(1) - cell->face(f)->vertex(0);
-                const Tensor<1, dim> nu{{t[1] / t.norm(), -t[0] / t.norm()}};
+                Tensor<1, dim> nu{{t[1] / t.norm(), -t[0] / t.norm()}};
+                if (nu * (cell->face(f)->center() - cell->center()) < 0.)
+                  nu = -nu;
                 for (const auto i : phi_local)
                   if (fe.has_support_on_face(i, f) &&
                       (kind == 2 || (old(local_dofs[i]) > 0.01 &&
@@ -132,14 +151,23 @@ namespace impinge
                       cell_wall[0][i] += nu[0] * nu[0];
                       cell_wall[1][i] += nu[0] * nu[1];
                       cell_wall[2][i] += nu[1] * nu[1];
+                      if (cot_theta != 0. && kind == 1)
+                        for (unsigned int d = 0; d < dim; ++d)
+                          cell_wall_side[d][i] += nu[d];
                     }
                 on_wall = true;
               }
           if (on_wall)
-            for (unsigned int k = 0; k < 3; ++k)
-              newton_constraints.distribute_local_to_global(cell_wall[k],
-                                                            local_dofs,
-                                                            wall[k]);
+            {
+              for (unsigned int k = 0; k < 3; ++k)
+                newton_constraints.distribute_local_to_global(cell_wall[k],
+                                                              local_dofs,
+                                                              wall[k]);
+              if (cot_theta != 0.)
+                for (unsigned int d = 0; d < dim; ++d)
+                  newton_constraints.distribute_local_to_global(
+                    cell_wall_side[d], local_dofs, wall_side[d]);
+            }
           fev.reinit(cell);
           evaluate_geometry();
           // The normal of phi is that of the signed distance of its
@@ -185,6 +213,9 @@ namespace impinge
       g.compress(VectorOperation::add);
     for (auto &w : wall)
       w.compress(VectorOperation::add);
+    if (cot_theta != 0.)
+      for (auto &w : wall_side)
+        w.compress(VectorOperation::add);
 
     // The nodal normal, ghosted.
     types::global_dof_index offset = 0;
@@ -201,7 +232,20 @@ namespace impinge
           const double wxx = wall[0].block(b)(i), wxy = wall[1].block(b)(i),
                        wyy = wall[2].block(b)(i);
           if (wxx + wyy > 0.)
-            G = FluidKernels::tangential_part(G, wxx, wxy, wyy);
+            {
+              G = FluidKernels::tangential_part(G, wxx, wxy, wyy);
+              // On one wall (not the axis, where the side is zero).
+              if (cot_theta != 0.)
+                {
+                  Tensor<1, dim> nu;
+                  for (unsigned int d = 0; d < dim; ++d)
+                    nu[d] = wall_side[d].block(b)(i);
+                  if (nu.norm() > 0.5)
+                    G = FluidKernels::wetting_gradient(G,
+                                                       nu / nu.norm(),
+                                                       cot_theta);
+                }
+            }
           const Tensor<1, dim> normal = FluidKernels::nodal_normal(G, delta);
           for (unsigned int d = 0; d < dim; ++d)
             gradient[d].block(b)(i) = normal[d];

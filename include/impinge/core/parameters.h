@@ -171,6 +171,14 @@ namespace impinge
        * extrapolated from the band along its normal, nodes below tau a
        * log-linear blend of the two (0: off) [-]. */
       double curvature_tail_threshold = 0.;
+      /** Static contact angle theta of the interface on the walls, measured
+       * through the liquid [degrees]. The curvature form builds it into
+       * the nodal normal where the interface meets a wall, n_h . nu =
+       * cos theta, which the phase field's regularisation then imposes as
+       * its natural boundary condition, and the contact line pulls the
+       * solid with sigma sin theta. 90: the normal is tangent to the wall,
+       * the natural condition grad phi . nu = 0 of every form. */
+      double contact_angle = 90.;
       /** The curvature form is in use: chosen, and a surface tension to
        * act. */
       bool

@@ -311,6 +311,25 @@ namespace impinge
     }
 
     /**
+     * The recovered gradient @p G_t, tangent to a wall of unit outward
+     * normal @p nu, turned to meet the wall at the contact angle theta:
+     * G_t + |G_t| cot(theta) nu, whose unit vector n has n . nu = cos theta
+     * (G points into the liquid, so theta is measured through it) and the
+     * tangential direction of G_t. The tangential part is the derivative
+     * of the distance along the wall, an accurate difference; the normal
+     * part of the recovery is one-sided there and is replaced, as for 90
+     * degrees (cot theta = 0), where it is removed. At a corner @p G_t is
+     * zero and stays zero.
+     */
+    inline Tensor<1, dim>
+    wetting_gradient(const Tensor<1, dim> &G_t,
+                     const Tensor<1, dim> &nu,
+                     const double          cot_theta)
+    {
+      return G_t + (G_t.norm() * cot_theta) * nu;
+    }
+
+    /**
      * Total curvature kappa = -div n of the normal field n = grad phi /
      * |grad phi| (phi = 1 in the liquid, so that kappa > 0 for a drop):
      * the trace of the spatial gradient of n, plus n_r / r in axisymmetric
