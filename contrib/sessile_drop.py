@@ -1,16 +1,19 @@
 #!/usr/bin/python3
 """The sessile drop of prm/sessile_drop.prm against its static solution.
 
-Usage: contrib/sessile_drop.py [output folder] [figure]
+Usage: contrib/sessile_drop.py [--angle DEG] [output folder] [figure]
 The output folder defaults to output_sessile_drop (where the case file
-writes from the project root), the figure to doc/figures/sessile_drop.png.
+writes from the project root), the figure to doc/figures/sessile_drop.png;
+--angle is the case's Fluid/Contact angle (default 90; 60 for
+prm/sessile_drop_wetting.prm).
 
 The static solution is the Young-Laplace shape of the drop's volume under
-gravity with the 90 degree contact angle: the curvature
+gravity with the contact angle theta: the curvature
 d(psi)/ds + sin(psi)/r = 2/b + (rho_l - rho_g) g z / sigma, z measured down
-from the apex, integrated in arc length s from the apex (RK4) to psi = 90
-degrees, with the apex radius b found by bisection so that the volume is
-the hemisphere's. Its load on the substrate is the weight of the fluid.
+from the apex, integrated in arc length s from the apex (RK4) to
+psi = theta, with the apex radius b found by bisection so that the volume
+is the hemisphere's (the runs start from the hemisphere). Its load on the
+substrate is the weight of the fluid.
 The script uses only the standard library and matplotlib.
 
 From the run's time_series.csv the script prints, beside the static
@@ -18,7 +21,8 @@ solution: the load (interface_force_y), the drop of the liquid's centroid
 from its value at t = 0 (the diffuse profile shifts the centroid of phi
 from the sharp shape's by a nearly constant amount, so the shift is
 compared, and so is the wetted radius's change), the fluid's kinetic
-energy and its largest radial speed.
+energy and its largest radial speed; last, the apparent contact angle,
+that of the static shape with the run's final centroid.
 """
 import csv
 import math
@@ -37,13 +41,13 @@ G = 10.0            # [m/s^2]
 WIDTH, HEIGHT = 2.5e-3, 2.5e-3  # fluid box [m]
 
 
-def young_laplace(b, n_steps=4000):
-    """Integrates the shape of apex radius b to psi = 90 degrees.
+def young_laplace(b, theta, n_steps=8000):
+    """Integrates the shape of apex radius b to psi = theta [rad].
 
     Returns the contact radius, the height, the volume and the height of
     the centroid above the substrate."""
     c = (RHO_L - RHO_G) * G / SIGMA
-    ds = 3.0 * R / n_steps
+    ds = 2.0 * b * theta / n_steps  # twice the arc of the sphere of radius b
 
     def rhs(y):
         r, z, psi, vol, mom = y
@@ -60,29 +64,46 @@ def young_laplace(b, n_steps=4000):
         k4 = rhs(tuple(a + ds * k for a, k in zip(y, k3)))
         y_new = tuple(a + ds / 6.0 * (p + 2 * q + 2 * s + t)
                       for a, p, q, s, t in zip(y, k1, k2, k3, k4))
-        if y_new[2] >= 0.5 * math.pi:
-            # linear interpolation to psi = 90 degrees
-            w = (0.5 * math.pi - y[2]) / (y_new[2] - y[2])
+        if y_new[2] >= theta:
+            # linear interpolation to psi = theta
+            w = (theta - y[2]) / (y_new[2] - y[2])
             y = tuple(a + w * (n - a) for a, n in zip(y, y_new))
             r, z, _, vol, mom = y
             return r, z, vol, z - mom / vol
         y = y_new
-    raise RuntimeError("the shape did not reach 90 degrees")
+    raise RuntimeError("the shape did not reach the contact angle")
 
 
-def static_solution():
+def static_solution(theta, iterations=80, n_steps=8000):
     volume = 2.0 / 3.0 * math.pi * R ** 3
     lo, hi = 0.5 * R, 3.0 * R
-    for _ in range(80):
+    for _ in range(iterations):
         mid = 0.5 * (lo + hi)
-        if young_laplace(mid)[2] > volume:
+        if young_laplace(mid, theta, n_steps)[2] > volume:
             hi = mid
         else:
             lo = mid
     b = 0.5 * (lo + hi)
-    r, h, _, zc = young_laplace(b)
+    r, h, _, zc = young_laplace(b, theta, n_steps)
     return {"apex radius": b, "contact radius": r, "height": h,
             "centroid": zc}
+
+
+def apparent_angle(shift):
+    """The contact angle [degrees] of the static shape whose centroid lies
+    @p shift [m] from the hemisphere's: the angle the drop of a run has
+    come to, read from its centroid, which unlike the wetted radius is not
+    quantised by the mesh. Bisection in (10, 170) degrees (the centroid
+    rises with the angle)."""
+    lo, hi = 10.0, 170.0
+    for _ in range(24):
+        mid = 0.5 * (lo + hi)
+        c = static_solution(math.radians(mid), 50, 2000)["centroid"]
+        if c - 3 * R / 8 > shift:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
 
 
 def weight(liquid_volume):
@@ -96,12 +117,21 @@ def weight(liquid_volume):
 
 def main():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    folder = sys.argv[1] if len(sys.argv) > 1 else os.path.join(
+    args = sys.argv[1:]
+    angle = 90.0
+    if args[:1] == ["--angle"]:
+        if len(args) < 2:
+            sys.exit("sessile_drop.py: --angle needs a value in degrees")
+        angle = float(args[1])
+        if not 0.0 < angle < 180.0:
+            sys.exit("sessile_drop.py: --angle must lie in (0, 180)")
+        args = args[2:]
+    folder = args[0] if len(args) > 0 else os.path.join(
         root, "output_sessile_drop")
-    figure = sys.argv[2] if len(sys.argv) > 2 else os.path.join(
+    figure = args[1] if len(args) > 1 else os.path.join(
         root, "doc", "figures", "sessile_drop.png")
-    s = static_solution()
-    print("static solution (Young-Laplace, 90 degrees):")
+    s = static_solution(math.radians(angle))
+    print("static solution (Young-Laplace, %g degrees):" % angle)
     print("  apex radius %.4e m, contact radius %.4e m, height %.4e m"
           % (s["apex radius"], s["contact radius"], s["height"]))
     print("  centroid %.4e m (hemisphere %.4e m, shift %.3e m)"
@@ -133,6 +163,9 @@ def main():
                shift[k] / (s["centroid"] - 3 * R / 8), 1e6 * rw_shift[k], ke[k],
                vr[k]))
 
+    print("apparent contact angle from the last centroid: %.2f degrees "
+          "(prescribed %g)" % (apparent_angle(shift[-1]), angle))
+
     fig, ax = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
     ms = [1e3 * x for x in t]
     ax[0, 0].plot(ms[1:], [x / s["weight"] for x in load[1:]])
@@ -152,7 +185,8 @@ def main():
     ax[1, 1].legend()
     for a in ax[1]:
         a.set_xlabel("t [ms]")
-    fig.suptitle("Sessile drop, R = 1 mm, Bond 0.14, on an elastic substrate")
+    fig.suptitle("Sessile drop, R = 1 mm, Bond 0.14, contact angle %g "
+                 "degrees, on an elastic substrate" % angle)
     fig.tight_layout()
     fig.savefig(figure, dpi=120)
     print("wrote", figure)
