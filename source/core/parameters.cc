@@ -1063,7 +1063,9 @@ namespace impinge
         "Drop center",
         "0, 0",
         Patterns::List(Patterns::Double(), dim, dim),
-        "Centre of the drop [m]; below the wall (y < 0) the drop is the cap above it, a sessile drop of contact angle theta at y = -R cos theta.");
+        "Centre of the drop [m]; below the wall (y < 0) the drop is the "
+        "cap above it, a sessile drop of contact angle theta at "
+        "y = -R cos theta.");
       prm.declare_entry("Drop velocity",
                         "0, 0",
                         Patterns::List(Patterns::Double(), dim, dim),
