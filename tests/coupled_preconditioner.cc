@@ -4,8 +4,10 @@
 // mesh, solved four times: with MUMPS, with FGMRES under the two
 // displacement couplings of the preconditioner (Linear solver/Displacement
 // coupling), and with the full coupling and the nonsymmetric ML settings on
-// the displacement Schur complement (Linear solver/Displacement AMG).
-// Checked: the three FGMRES runs reach the direct solver's state
+// the displacement Schur complement (Linear solver/Displacement AMG), and
+// with ML AMG on the fluid's velocity block (Linear solver/Fluid velocity
+// preconditioner = amg) instead of ILU(0).
+// Checked: the four FGMRES runs reach the direct solver's state
 // (the preconditioner only changes the iteration, not the solution), and the
 // back substitution of the full block factorisation (the fluid rows'
 // dependence on the mesh displacement) takes fewer FGMRES iterations than
@@ -27,7 +29,8 @@ namespace
   std::string
   input(const std::string &method,
         const std::string &coupling,
-        const std::string &amg)
+        const std::string &amg,
+        const std::string &velocity)
   {
     return impinge_tests::drop_on_soft_substrate(
       false,
@@ -40,6 +43,7 @@ namespace
         "\n  set Relative tolerance = 1e-11\n"
         "  set Displacement coupling = " +
         coupling + "\n  set Displacement AMG = " + amg +
+        "\n  set Fluid velocity preconditioner = " + velocity +
         "\nend\n"
         "subsection Output\n  set Directory = output_coupled_preconditioner\n"
         "  set Progress = false\nend\n");
@@ -54,22 +58,23 @@ main(int argc, char **argv)
 
   std::vector<TrilinosWrappers::MPI::BlockVector> states;
   std::vector<unsigned int>                       iterations;
-  const std::vector<std::array<std::string, 3>>   runs = {
-      {"direct", "full", "symmetric"},
-      {"fgmres", "triangular", "symmetric"},
-      {"fgmres", "full", "symmetric"},
-      {"fgmres", "full", "nonsymmetric"}};
-  for (const auto &[method, coupling, amg] : runs)
+  const std::vector<std::array<std::string, 4>>   runs = {
+      {"direct", "full", "symmetric", "ilu"},
+      {"fgmres", "triangular", "symmetric", "ilu"},
+      {"fgmres", "full", "symmetric", "ilu"},
+      {"fgmres", "full", "nonsymmetric", "ilu"},
+      {"fgmres", "full", "symmetric", "amg"}};
+  for (const auto &[method, coupling, amg, velocity] : runs)
     {
       Parameters::All  parameters;
       ParameterHandler prm;
-      parameters.read_from_string(input(method, coupling, amg), prm);
+      parameters.read_from_string(input(method, coupling, amg, velocity), prm);
       Simulator sim(parameters, MPI_COMM_WORLD);
       sim.run();
       states.push_back(sim.solution());
       iterations.push_back(sim.statistics().linear_iterations);
-      std::cerr << method << ", " << coupling << ", " << amg << ": "
-                << sim.statistics().newton_iterations << " Newton, "
+      std::cerr << method << ", " << coupling << ", " << amg << ", " << velocity
+                << ": " << sim.statistics().newton_iterations << " Newton, "
                 << sim.statistics().linear_iterations << " linear" << std::endl;
     }
 
@@ -88,7 +93,8 @@ main(int argc, char **argv)
   const char *names[] = {"",
                          "triangular",
                          "full",
-                         "full, nonsymmetric displacement AMG"};
+                         "full, nonsymmetric displacement AMG",
+                         "full, velocity AMG"};
   for (unsigned int k = 1; k < runs.size(); ++k)
     {
       std::cerr << "relative difference " << distance(k) << std::endl;

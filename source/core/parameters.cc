@@ -633,7 +633,9 @@ namespace impinge
                         "Inner preconditioner of the velocity block when the "
                         "mesh has fluid cells: ILU(0) (robust for the "
                         "mass-dominated, convective fluid block at Courant "
-                        "numbers near 1) or ML AMG.");
+                        "numbers near 1) or ML AMG (non-symmetric smoothed "
+                        "aggregation with a Jacobi smoother and no "
+                        "aggregation threshold).");
       prm.declare_entry(
         "Displacement AMG",
         "symmetric",

@@ -163,7 +163,7 @@ namespace impinge
         if (use_ilu_v)
           ilu_v.initialize(Avv);
         else
-          build_amg(amg_first, Avv, false, !fluid);
+          build_amg(amg_first, Avv, false, !fluid, fluid);
         // With fluid and solid cells S is not symmetric: the mesh rows take
         // the interface displacement as data (they couple to the interface
         // columns), the interface rows do not couple back. In the seed case
@@ -206,7 +206,8 @@ namespace impinge
   BlockPreconditioner::build_amg(TrilinosWrappers::PreconditionAMG    &amg,
                                  const TrilinosWrappers::SparseMatrix &A,
                                  const bool with_rigid_body_modes,
-                                 const bool elliptic) const
+                                 const bool elliptic,
+                                 const bool fluid_velocity) const
   {
     TrilinosWrappers::PreconditionAMG::AdditionalData data;
     data.elliptic              = elliptic;
@@ -214,6 +215,18 @@ namespace impinge
     data.smoother_sweeps       = parameters.amg_smoother_sweeps;
     data.aggregation_threshold = parameters.amg_threshold;
     data.constant_modes        = constant_modes;
+    if (fluid_velocity)
+      {
+        // The fluid's velocity block is rho M / dt plus convection at cell
+        // Courant numbers near 1: nonsymmetric, with a spectrum that
+        // Chebyshev (tuned to a symmetric one) damps poorly. Jacobi sweeps,
+        // with aggregates over all couplings (threshold 0, the density
+        // jump gives weak ones), took the seed case's first 26 steps in 629
+        // FGMRES iterations against 2369 with Chebyshev and the threshold
+        // 0.02 (doc/solver.md).
+        data.smoother_type         = "Jacobi";
+        data.aggregation_threshold = 0.;
+      }
 
     Teuchos::ParameterList              list;
     std::unique_ptr<Epetra_MultiVector> distributed_modes;

@@ -109,11 +109,15 @@ namespace impinge
     solve_displacement(dealii::TrilinosWrappers::MPI::Vector       &dst,
                        const dealii::TrilinosWrappers::MPI::Vector &src) const;
 
+    /** ML AMG on @p A. @p fluid_velocity: the velocity block with fluid
+     * cells, nonsymmetric and dominated by rho M / dt, which takes a
+     * Jacobi smoother and no aggregation threshold (doc/solver.md). */
     void
     build_amg(dealii::TrilinosWrappers::PreconditionAMG    &amg,
               const dealii::TrilinosWrappers::SparseMatrix &A,
               bool with_rigid_body_modes,
-              bool elliptic = true) const;
+              bool elliptic       = true,
+              bool fluid_velocity = false) const;
 
     const BlockMatrix                    &J;
     const bool                            quasi_static;
