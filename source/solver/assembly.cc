@@ -997,9 +997,7 @@ namespace impinge
       c.gamma           = gamma;
       c.delta           = 1e-3 / epsilon;
       c.pull_delta      = 1e-6 / epsilon;
-      c.pull_factor     = f.contact_angle == 90. ?
-                            1. :
-                            std::sin(f.contact_angle * numbers::PI / 180.);
+      c.pull_factor     = f.contact_angle_sine();
       c.supg            = f.supg;
       c.grad_div        = f.grad_div;
       c.backflow        = f.backflow;

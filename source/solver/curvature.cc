@@ -98,9 +98,7 @@ namespace impinge
     // contact line towards the wall (FluidKernels::wetting_gradient), which
     // needs the side of the wall: the sum of the outward unit normals of
     // the wall faces (not the axis) at each node.
-    const double theta = prm.fluid.contact_angle * numbers::PI / 180.;
-    const double cot_theta =
-      prm.fluid.contact_angle == 90. ? 0. : std::cos(theta) / std::sin(theta);
+    const double cot_theta = prm.fluid.contact_angle_cotangent();
     std::array<BlockVector, dim>    wall_side;
     std::array<Vector<double>, dim> cell_wall_side;
     if (cot_theta != 0.)

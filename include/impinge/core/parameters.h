@@ -2,12 +2,14 @@
 #define impinge_core_parameters_h
 
 #include <deal.II/base/function_parser.h>
+#include <deal.II/base/numbers.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
 #include <impinge/core/types.h>
 
+#include <cmath>
 #include <optional>
 #include <set>
 #include <string>
@@ -179,6 +181,21 @@ namespace impinge
        * solid with sigma sin theta. 90: the normal is tangent to the wall,
        * the natural condition grad phi . nu = 0 of every form. */
       double contact_angle = 90.;
+      /** sin theta of the contact angle, exactly 1 at 90 degrees. */
+      double
+      contact_angle_sine() const
+      {
+        return contact_angle == 90. ?
+                 1. :
+                 std::sin(contact_angle * dealii::numbers::PI / 180.);
+      }
+      /** cot theta of the contact angle, exactly 0 at 90 degrees. */
+      double
+      contact_angle_cotangent() const
+      {
+        const double theta = contact_angle * dealii::numbers::PI / 180.;
+        return contact_angle == 90. ? 0. : std::cos(theta) / std::sin(theta);
+      }
       /** The curvature form is in use: chosen, and a surface tension to
        * act. */
       bool
