@@ -626,16 +626,31 @@ namespace impinge
       prm.declare_entry("AMG smoother sweeps",
                         "4",
                         Patterns::Integer(1, 10),
-                        "ML smoother sweeps per level [-].");
+                        "ML smoother sweeps per level of the displacement "
+                        "and pressure AMGs [-] (the fluid velocity AMG has "
+                        "its own, <Fluid velocity AMG sweeps>).");
       prm.declare_entry("Fluid velocity preconditioner",
-                        "ilu",
+                        "amg",
                         Patterns::Selection("ilu|amg"),
                         "Inner preconditioner of the velocity block when the "
-                        "mesh has fluid cells: ILU(0) (robust for the "
-                        "mass-dominated, convective fluid block at Courant "
-                        "numbers near 1) or ML AMG (non-symmetric smoothed "
-                        "aggregation with a Jacobi smoother and no "
-                        "aggregation threshold).");
+                        "mesh has fluid cells: ML AMG (non-symmetric smoothed "
+                        "aggregation over all couplings, aggregation "
+                        "threshold 0, with <Fluid velocity AMG smoother>) or "
+                        "ILU(0). The block is dominated by rho M / dt and "
+                        "convection at Courant numbers near 1, so the two "
+                        "need about the same iterations; ILU(0) is the "
+                        "cheaper per iteration, AMG the one whose quality "
+                        "does not depend on the partition (doc/solver.md).");
+      prm.declare_entry("Fluid velocity AMG smoother",
+                        "symmetric Gauss-Seidel",
+                        Patterns::Selection("Jacobi|symmetric Gauss-Seidel|ILU"),
+                        "ML smoother of the fluid velocity AMG "
+                        "(<Fluid velocity preconditioner> = amg).");
+      prm.declare_entry("Fluid velocity AMG sweeps",
+                        "2",
+                        Patterns::Integer(1, 10),
+                        "Sweeps of <Fluid velocity AMG smoother> per level "
+                        "[-].");
       prm.declare_entry(
         "Displacement AMG",
         "symmetric",
@@ -689,6 +704,8 @@ namespace impinge
       amg_threshold                 = prm.get_double("AMG threshold");
       amg_smoother_sweeps           = prm.get_integer("AMG smoother sweeps");
       fluid_velocity_preconditioner = prm.get("Fluid velocity preconditioner");
+      fluid_velocity_amg_smoother   = prm.get("Fluid velocity AMG smoother");
+      fluid_velocity_amg_sweeps = prm.get_integer("Fluid velocity AMG sweeps");
       displacement_amg              = prm.get("Displacement AMG");
       direct_fallback               = prm.get_bool("Direct fallback");
       keep_preconditioner           = prm.get_bool("Keep preconditioner");

@@ -219,12 +219,16 @@ namespace impinge
       {
         // The fluid's velocity block is rho M / dt plus convection at cell
         // Courant numbers near 1: nonsymmetric, with a spectrum that
-        // Chebyshev (tuned to a symmetric one) damps poorly. Jacobi sweeps,
-        // with aggregates over all couplings (threshold 0, the density
-        // jump gives weak ones), took the seed case's first 26 steps in 629
-        // FGMRES iterations against 2369 with Chebyshev and the threshold
-        // 0.02 (doc/solver.md).
-        data.smoother_type         = "Jacobi";
+        // Chebyshev (tuned to a symmetric one) damps poorly, and well
+        // conditioned, so that the smoother does the work. With aggregates
+        // over all couplings (threshold 0: the density jump gives weak
+        // ones), the seed case's first 26 steps took 629 FGMRES
+        // iterations with 4 Jacobi sweeps against 2369 with Chebyshev and
+        // the threshold 0.02; over the whole case, 2 symmetric Gauss-Seidel
+        // sweeps take 10 % fewer than 4 Jacobi sweeps and cost less
+        // (doc/solver.md).
+        data.smoother_type = parameters.fluid_velocity_amg_smoother.c_str();
+        data.smoother_sweeps       = parameters.fluid_velocity_amg_sweeps;
         data.aggregation_threshold = 0.;
       }
 

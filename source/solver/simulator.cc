@@ -222,6 +222,11 @@ namespace impinge
   void
   Simulator::setup_dofs()
   {
+    // The preconditioner refers to the matrices that are set up here, and
+    // ML's IFPACK smoothers read theirs when they are destroyed: it goes
+    // first.
+    preconditioner.reset();
+    preconditioner_is_current = false;
     dofs.distribute_dofs(fe);
     // The four base elements of the FESystem are its blocks v, u, p, phi.
     DoFRenumbering::block_wise(dofs);

@@ -342,7 +342,14 @@ namespace impinge
       double       amg_threshold       = 0.02;
       unsigned int amg_smoother_sweeps = 4;
       /** Inner solver on the velocity block when there is fluid. */
-      std::string fluid_velocity_preconditioner = "ilu"; ///< ilu|amg
+      std::string fluid_velocity_preconditioner = "amg"; ///< ilu|amg
+      /** ML smoother of the fluid velocity AMG. The block is rho M / dt
+       * plus convection at cell Courant numbers near 1: its smoother does
+       * the work, the coarse levels add little (doc/solver.md). */
+      std::string fluid_velocity_amg_smoother =
+        "symmetric Gauss-Seidel"; ///< Jacobi|symmetric Gauss-Seidel|ILU
+      /** Sweeps of that smoother per level [-]. */
+      unsigned int fluid_velocity_amg_sweeps = 2;
       /** Block factorisation over the (phi, p, v) and u blocks:
        * "triangular" leaves the fluid rows' dependence on u (the ALE
        * geometry terms) out; "full" adds the back substitution for it. */
