@@ -643,7 +643,8 @@ namespace impinge
                         "does not depend on the partition (doc/solver.md).");
       prm.declare_entry("Fluid velocity AMG smoother",
                         "symmetric Gauss-Seidel",
-                        Patterns::Selection("Jacobi|symmetric Gauss-Seidel|ILU"),
+                        Patterns::Selection(
+                          "Jacobi|symmetric Gauss-Seidel|ILU"),
                         "ML smoother of the fluid velocity AMG "
                         "(<Fluid velocity preconditioner> = amg).");
       prm.declare_entry("Fluid velocity AMG sweeps",
@@ -706,10 +707,10 @@ namespace impinge
       fluid_velocity_preconditioner = prm.get("Fluid velocity preconditioner");
       fluid_velocity_amg_smoother   = prm.get("Fluid velocity AMG smoother");
       fluid_velocity_amg_sweeps = prm.get_integer("Fluid velocity AMG sweeps");
-      displacement_amg              = prm.get("Displacement AMG");
-      direct_fallback               = prm.get_bool("Direct fallback");
-      keep_preconditioner           = prm.get_bool("Keep preconditioner");
-      displacement_coupling         = prm.get("Displacement coupling");
+      displacement_amg          = prm.get("Displacement AMG");
+      direct_fallback           = prm.get_bool("Direct fallback");
+      keep_preconditioner       = prm.get_bool("Keep preconditioner");
+      displacement_coupling     = prm.get("Displacement coupling");
       prm.leave_subsection();
     }
 

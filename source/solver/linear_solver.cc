@@ -227,8 +227,8 @@ namespace impinge
         // the threshold 0.02; over the whole case, 2 symmetric Gauss-Seidel
         // sweeps take 10 % fewer than 4 Jacobi sweeps and cost less
         // (doc/solver.md).
-        data.smoother_type = parameters.fluid_velocity_amg_smoother.c_str();
-        data.smoother_sweeps       = parameters.fluid_velocity_amg_sweeps;
+        data.smoother_type   = parameters.fluid_velocity_amg_smoother.c_str();
+        data.smoother_sweeps = parameters.fluid_velocity_amg_sweeps;
         data.aggregation_threshold = 0.;
       }
 
