@@ -1,11 +1,14 @@
 #!/usr/bin/python3
 """The sessile drop of prm/sessile_drop.prm against its static solution.
 
-Usage: contrib/sessile_drop.py [--angle DEG] [output folder] [figure]
+Usage: contrib/sessile_drop.py [--angle DEG] [--reference FOLDER]
+                                [output folder] [figure]
 The output folder defaults to output_sessile_drop (where the case file
 writes from the project root), the figure to doc/figures/sessile_drop.png;
 --angle is the case's Fluid/Contact angle (default 90; 60 for
-prm/sessile_drop_wetting.prm).
+prm/sessile_drop_wetting.prm). --reference names the output of a run
+started from the exact spherical cap of that angle and the same volume, on
+the same mesh and interface thickness (its first row suffices).
 
 The static solution is the Young-Laplace shape of the drop's volume under
 gravity with the contact angle theta: the curvature
@@ -22,7 +25,13 @@ from its value at t = 0 (the diffuse profile shifts the centroid of phi
 from the sharp shape's by a nearly constant amount, so the shift is
 compared, and so is the wetted radius's change), the fluid's kinetic
 energy and its largest radial speed; last, the apparent contact angle,
-that of the static shape with the run's final centroid.
+that of the static shape with the run's final centroid. With --reference
+the profile's shift of the centroid is taken from the exact cap at t = 0
+(its centroid against the sharp cap's) instead of from the hemisphere, and
+a second reading comes from the load: a drop at rest at theta_app loads
+the substrate with its weight plus 2 pi a sigma (sin theta_app - sin
+theta), the pull of the prescribed angle (fluid.md) against the
+interface's own.
 """
 import csv
 import math
@@ -93,13 +102,28 @@ def apparent_angle(shift):
     """The contact angle [degrees] of the static shape whose centroid lies
     @p shift [m] from the hemisphere's: the angle the drop of a run has
     come to, read from its centroid, which unlike the wetted radius is not
-    quantised by the mesh. Bisection in (10, 170) degrees (the centroid
-    rises with the angle)."""
+    quantised by the mesh."""
+    return angle_of_centroid(3 * R / 8 + shift)
+
+
+def cap_centroid(theta):
+    """Height of the centroid above the substrate [m] of the spherical cap
+    of the hemisphere's volume meeting the substrate at theta [rad]."""
+    volume = 2.0 / 3.0 * math.pi * R ** 3
+    c = math.cos(theta)
+    radius = (3.0 * volume / (math.pi * (2.0 - 3.0 * c + c ** 3))) ** (1 / 3)
+    h = radius * (1.0 - c)
+    return 3.0 * (2.0 * radius - h) ** 2 / (4.0 * (3.0 * radius - h)) - (
+        radius - h)
+
+
+def angle_of_centroid(centroid):
+    """The contact angle [degrees] of the static shape with this centroid
+    (bisection in (10, 170) degrees; the centroid rises with the angle)."""
     lo, hi = 10.0, 170.0
     for _ in range(24):
         mid = 0.5 * (lo + hi)
-        c = static_solution(math.radians(mid), 50, 2000)["centroid"]
-        if c - 3 * R / 8 > shift:
+        if static_solution(math.radians(mid), 50, 2000)["centroid"] > centroid:
             hi = mid
         else:
             lo = mid
@@ -119,12 +143,16 @@ def main():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     args = sys.argv[1:]
     angle = 90.0
-    if args[:1] == ["--angle"]:
+    reference = None
+    while args[:1] in (["--angle"], ["--reference"]):
         if len(args) < 2:
-            sys.exit("sessile_drop.py: --angle needs a value in degrees")
-        angle = float(args[1])
-        if not 0.0 < angle < 180.0:
-            sys.exit("sessile_drop.py: --angle must lie in (0, 180)")
+            sys.exit("sessile_drop.py: %s needs a value" % args[0])
+        if args[0] == "--angle":
+            angle = float(args[1])
+            if not 0.0 < angle < 180.0:
+                sys.exit("sessile_drop.py: --angle must lie in (0, 180)")
+        else:
+            reference = args[1]
         args = args[2:]
     folder = args[0] if len(args) > 0 else os.path.join(
         root, "output_sessile_drop")
@@ -165,6 +193,16 @@ def main():
 
     print("apparent contact angle from the last centroid: %.2f degrees "
           "(prescribed %g)" % (apparent_angle(shift[-1]), angle))
+    if reference is not None:
+        with open(os.path.join(reference, "time_series.csv")) as f:
+            cap = float(next(csv.DictReader(f))["centroid_y"])
+        offset = cap - cap_centroid(math.radians(angle))
+        pull = 2.0 * math.pi * s["contact radius"] * SIGMA
+        sine = math.sin(math.radians(angle)) + (load[-1] - s["weight"]) / pull
+        print("with the exact cap's profile shift (%.2f um): %.2f degrees; "
+              "from the load: %.2f degrees" %
+              (1e6 * offset, angle_of_centroid(yc[-1] - offset),
+               math.degrees(math.asin(min(1.0, sine)))))
 
     fig, ax = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
     ms = [1e3 * x for x in t]
