@@ -2,8 +2,8 @@
 // preconditioner = amg) under each of its smoothers (Fluid velocity AMG
 // smoother): the coupled drop on the soft substrate (tests.h), backward
 // Euler from the extrapolated guess, CFL-controlled steps, FGMRES under the
-// block preconditioner to 1e-8, the mesh adapted every second step, against
-// the same run with ILU(0) on the velocity block.
+// block preconditioner and Newton both to 1e-10, the mesh adapted every
+// second step, against the same run with ILU(0) on the velocity block.
 // Checked: every run takes the same steps, and u, v, p at nine points, the
 // liquid volume and the solid's kinetic energy agree with the ILU(0) run to
 // 1e-6 of their scale (the preconditioner changes the iteration, not the
@@ -31,7 +31,8 @@ namespace
     const std::string option =
       "subsection Linear solver\n  set Fluid velocity preconditioner = " +
       velocity + "\n  set Fluid velocity AMG smoother = " + smoother +
-      "\nend\n";
+      "\n  set Relative tolerance = 1e-10\nend\n"
+      "subsection Newton\n  set Relative residual tolerance = 1e-10\nend\n";
     return impinge_tests::run_drop_with_points(
       impinge_tests::cfl_drop_settings(2) + option, "velocity_amg");
   }
@@ -49,12 +50,14 @@ main(int argc, char **argv)
     {
       const auto amg = run("amg", smoother);
       out << "velocity AMG, " << smoother << " against ILU(0):\n";
-      impinge_tests::compare_drop_runs(out, amg, reference);
+      const auto points =
+        impinge_tests::compare_drop_runs(out, amg, reference);
       // The counts depend on round-off near the tolerances; they go to the
       // terminal, not into the compared output.
       if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
         std::cout << smoother << ": " << amg.stats.linear_iterations
                   << " FGMRES, ILU(0): " << reference.stats.linear_iterations
-                  << std::endl;
+                  << "; largest point difference " << points.largest << " of "
+                  << points.scale << std::endl;
     }
 }

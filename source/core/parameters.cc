@@ -630,17 +630,18 @@ namespace impinge
                         "and pressure AMGs [-] (the fluid velocity AMG has "
                         "its own, <Fluid velocity AMG sweeps>).");
       prm.declare_entry("Fluid velocity preconditioner",
-                        "amg",
+                        "ilu",
                         Patterns::Selection("ilu|amg"),
                         "Inner preconditioner of the velocity block when the "
-                        "mesh has fluid cells: ML AMG (non-symmetric smoothed "
+                        "mesh has fluid cells: ILU(0), or ML AMG (smoothed "
                         "aggregation over all couplings, aggregation "
-                        "threshold 0, with <Fluid velocity AMG smoother>) or "
-                        "ILU(0). The block is dominated by rho M / dt and "
-                        "convection at Courant numbers near 1, so the two "
-                        "need about the same iterations; ILU(0) is the "
-                        "cheaper per iteration, AMG the one whose quality "
-                        "does not depend on the partition (doc/solver.md).");
+                        "threshold 0, with <Fluid velocity AMG smoother>). "
+                        "The block is dominated by rho M / dt and convection "
+                        "at Courant numbers near 1. AMG needs half the FGMRES "
+                        "iterations of ILU(0) in the seed cases, but the "
+                        "Newton updates it gives let the chord updates serve "
+                        "less often, and the runs take longer "
+                        "(doc/solver.md).");
       prm.declare_entry("Fluid velocity AMG smoother",
                         "symmetric Gauss-Seidel",
                         Patterns::Selection(

@@ -163,7 +163,7 @@ namespace impinge
         if (use_ilu_v)
           ilu_v.initialize(Avv);
         else
-          build_amg(amg_first, Avv, false, !fluid, fluid);
+          build_amg(amg_first, Avv, false, true, fluid);
         // With fluid and solid cells S is not symmetric: the mesh rows take
         // the interface displacement as data (they couple to the interface
         // columns), the interface rows do not couple back. In the seed case
@@ -218,14 +218,16 @@ namespace impinge
     if (fluid_velocity)
       {
         // The fluid's velocity block is rho M / dt plus convection at cell
-        // Courant numbers near 1: nonsymmetric, with a spectrum that
-        // Chebyshev (tuned to a symmetric one) damps poorly, and well
-        // conditioned, so that the smoother does the work. With aggregates
-        // over all couplings (threshold 0: the density jump gives weak
-        // ones), the seed case's first 26 steps took 629 FGMRES
-        // iterations with 4 Jacobi sweeps against 2369 with Chebyshev and
-        // the threshold 0.02; over the whole case, 2 symmetric Gauss-Seidel
-        // sweeps take 10 % fewer than 4 Jacobi sweeps and cost less
+        // Courant numbers near 1: well conditioned, so that the smoother
+        // does most of the work, and Chebyshev (tuned to a symmetric
+        // spectrum) does it poorly. Aggregates over all couplings
+        // (threshold 0: the density jump gives weak ones) and the classical
+        // smoothed aggregation: ML's Petrov-Galerkin variant (NSSA), which
+        // the non-elliptic settings choose, needed 142-338 FGMRES per step
+        // on the graded mesh of the fine seed case (0.98 um next to 125 um)
+        // with 4 Jacobi sweeps and reached the iteration limit with
+        // symmetric Gauss-Seidel, against 16-24 with ILU(0); the classical
+        // one with 2 symmetric Gauss-Seidel sweeps needs 8-11 there
         // (doc/solver.md).
         data.smoother_type   = parameters.fluid_velocity_amg_smoother.c_str();
         data.smoother_sweeps = parameters.fluid_velocity_amg_sweeps;

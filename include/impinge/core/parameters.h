@@ -342,10 +342,11 @@ namespace impinge
       double       amg_threshold       = 0.02;
       unsigned int amg_smoother_sweeps = 4;
       /** Inner solver on the velocity block when there is fluid. */
-      std::string fluid_velocity_preconditioner = "amg"; ///< ilu|amg
-      /** ML smoother of the fluid velocity AMG. The block is rho M / dt
-       * plus convection at cell Courant numbers near 1: its smoother does
-       * the work, the coarse levels add little (doc/solver.md). */
+      std::string fluid_velocity_preconditioner = "ilu"; ///< ilu|amg
+      /** ML smoother of the fluid velocity AMG (classical smoothed
+       * aggregation). The block is rho M / dt plus convection at cell
+       * Courant numbers near 1, which Chebyshev, tuned to a symmetric
+       * spectrum, smooths poorly (doc/solver.md). */
       std::string fluid_velocity_amg_smoother =
         "symmetric Gauss-Seidel"; ///< Jacobi|symmetric Gauss-Seidel|ILU
       /** Sweeps of that smoother per level [-]. */

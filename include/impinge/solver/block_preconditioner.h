@@ -110,8 +110,9 @@ namespace impinge
                        const dealii::TrilinosWrappers::MPI::Vector &src) const;
 
     /** ML AMG on @p A. @p fluid_velocity: the velocity block with fluid
-     * cells, nonsymmetric and dominated by rho M / dt, which takes a
-     * Jacobi smoother and no aggregation threshold (doc/solver.md). */
+     * cells, nonsymmetric and dominated by rho M / dt, which takes the
+     * smoother of <Fluid velocity AMG smoother> and no aggregation
+     * threshold (doc/solver.md). */
     void
     build_amg(dealii::TrilinosWrappers::PreconditionAMG    &amg,
               const dealii::TrilinosWrappers::SparseMatrix &A,
