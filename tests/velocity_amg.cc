@@ -50,8 +50,7 @@ main(int argc, char **argv)
     {
       const auto amg = run("amg", smoother);
       out << "velocity AMG, " << smoother << " against ILU(0):\n";
-      const auto points =
-        impinge_tests::compare_drop_runs(out, amg, reference);
+      const auto points = impinge_tests::compare_drop_runs(out, amg, reference);
       // The counts depend on round-off near the tolerances; they go to the
       // terminal, not into the compared output.
       if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
