@@ -290,9 +290,7 @@ namespace impinge
     stats.last                 = after;
     stats.last.loads           = loads;
 
-    preconditioner.reset();
-    preconditioner_is_current = false;
-    jacobian_reusable         = false;
+    // setup_dofs() released the preconditioner and the Jacobian.
     rigid_body_modes.reset();
     // The solver refers to the matrix: it goes first.
     direct_factorization.reset();

@@ -223,8 +223,8 @@ namespace impinge
   Simulator::setup_dofs()
   {
     // The preconditioner refers to the matrices that are set up here, and
-    // ML's IFPACK smoothers read theirs when they are destroyed: it goes
-    // first.
+    // ML's IFPACK and Gauss-Seidel smoothers read theirs when they are
+    // destroyed: it goes first.
     preconditioner.reset();
     preconditioner_is_current = false;
     dofs.distribute_dofs(fe);
