@@ -637,10 +637,10 @@ namespace impinge
                         "aggregation over all couplings, aggregation "
                         "threshold 0, with <Fluid velocity AMG smoother>). "
                         "The block is dominated by rho M / dt and convection "
-                        "at Courant numbers near 1. AMG needs half the FGMRES "
-                        "iterations of ILU(0) in the seed cases, but the "
-                        "Newton updates it gives let the chord updates serve "
-                        "less often, and the runs take longer "
+                        "at Courant numbers near 1. AMG needs up to half the "
+                        "FGMRES iterations of ILU(0), but in the seed cases "
+                        "its inexact Newton updates reduce the residual less, "
+                        "and the runs take 1.2-2.1 times as long "
                         "(doc/solver.md).");
       prm.declare_entry("Fluid velocity AMG smoother",
                         "symmetric Gauss-Seidel",
