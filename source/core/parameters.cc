@@ -529,7 +529,9 @@ namespace impinge
                         "Newton iteration, also per block (v, u, p, phi); the "
                         "largest residual entry with its component and "
                         "support point; the smallest det F of a moving fluid "
-                        "mesh; the relative residual of each direct solve.");
+                        "mesh; the relative residual of each direct solve; "
+                        "the iterations of each Krylov solve with its final "
+                        "residual, the true one |b - J x| beside it.");
       prm.declare_entry(
         "Check Jacobian",
         "false",
@@ -638,10 +640,11 @@ namespace impinge
                         "threshold 0, with <Fluid velocity AMG smoother>). "
                         "The block is dominated by rho M / dt and convection "
                         "at Courant numbers near 1. AMG needs up to half the "
-                        "FGMRES iterations of ILU(0), but in the seed cases "
-                        "its inexact Newton updates reduce the residual less, "
-                        "and the runs take 1.2-2.1 times as long "
-                        "(doc/solver.md).");
+                        "FGMRES iterations of ILU(0) at twice the cost per "
+                        "iteration; in the seed cases at <Relative "
+                        "tolerance> 1e-3 its Newton updates leave the "
+                        "pressure behind and the runs take 1.2-2.1 times as "
+                        "long, at 1e-5 1.0-1.13 times (doc/solver.md).");
       prm.declare_entry("Fluid velocity AMG smoother",
                         "symmetric Gauss-Seidel",
                         Patterns::Selection(
@@ -649,7 +652,7 @@ namespace impinge
                         "ML smoother of the fluid velocity AMG "
                         "(<Fluid velocity preconditioner> = amg).");
       prm.declare_entry("Fluid velocity AMG sweeps",
-                        "2",
+                        "1",
                         Patterns::Integer(1, 10),
                         "Sweeps of <Fluid velocity AMG smoother> per level "
                         "[-].");

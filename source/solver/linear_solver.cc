@@ -227,7 +227,9 @@ namespace impinge
         // on the graded mesh of the fine seed case (0.98 um next to 125 um)
         // with 4 Jacobi sweeps and reached the iteration limit with
         // symmetric Gauss-Seidel, against 16-24 with ILU(0); the classical
-        // one with 2 symmetric Gauss-Seidel sweeps needs 8-11 there
+        // one with 2 symmetric Gauss-Seidel sweeps needs 8-11 there. A
+        // second sweep costs more than the iterations it saves, and with
+        // two FGMRES stalled once at the air film; one is the default
         // (doc/solver.md).
         data.smoother_type   = parameters.fluid_velocity_amg_smoother.c_str();
         data.smoother_sweeps = parameters.fluid_velocity_amg_sweeps;
@@ -696,6 +698,19 @@ namespace impinge
           }
         else
           pcout << std::endl;
+      }
+    // The Krylov method's own residual is that of its least-squares
+    // problem; the verbose Newton output also gives |b - J x|, which
+    // differs from it where the recurrence has lost accuracy.
+    if (prm.newton.verbose)
+      {
+        BlockVector residual(owned_partitioning, mpi_communicator);
+        system_matrix.vmult(residual, update);
+        residual.sadd(-1., system_rhs);
+        pcout << "      linear: " << control.last_step() << " iterations, |r| "
+              << control.last_value() << " (true " << residual.l2_norm()
+              << ", target " << control.tolerance() << ", |b| "
+              << system_rhs.l2_norm() << ")" << std::endl;
       }
     if (preconditioner_new)
       preconditioner_first_iterations = control.last_step();

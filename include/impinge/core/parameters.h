@@ -349,8 +349,11 @@ namespace impinge
        * spectrum, smooths poorly (doc/solver.md). */
       std::string fluid_velocity_amg_smoother =
         "symmetric Gauss-Seidel"; ///< Jacobi|symmetric Gauss-Seidel|ILU
-      /** Sweeps of that smoother per level [-]. */
-      unsigned int fluid_velocity_amg_sweeps = 2;
+      /** Sweeps of that smoother per level [-]. One: on the graded mesh of
+       * the fine seed case two sweeps took more Newton updates and once
+       * stalled FGMRES, and a second sweep costs more than the iterations
+       * it saves (doc/solver.md, section 8). */
+      unsigned int fluid_velocity_amg_sweeps = 1;
       /** Block factorisation over the (phi, p, v) and u blocks:
        * "triangular" leaves the fluid rows' dependence on u (the ALE
        * geometry terms) out; "full" adds the back substitution for it. */
