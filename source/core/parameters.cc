@@ -538,9 +538,12 @@ namespace impinge
         Patterns::Bool(),
         "Diagnostic: at every Newton iteration print, per block, "
         "|R(x + e dx) - R(x) - e J dx| / |e J dx| for e = 1e-2, 1e-4, 1e-6 "
-        "of the update dx, and where the difference is largest. With an "
-        "exact Jacobian it falls in proportion to e down to round-off. "
-        "Two residual assemblies per e and iteration.");
+        "of the update dx (with an exact Jacobian it falls in proportion to "
+        "e down to round-off), the same with the central difference "
+        "(R(x + e dx) - R(x - e dx)) / 2 (in proportion to e^2), for a "
+        "coupled mesh also the velocity rows of the fluid, the interface "
+        "and the solid apart, and where the central difference is largest. "
+        "Seven residual assemblies per iteration.");
       prm.declare_entry(
         "Reuse Jacobian",
         "false",
@@ -656,6 +659,13 @@ namespace impinge
                         Patterns::Integer(1, 10),
                         "Sweeps of <Fluid velocity AMG smoother> per level "
                         "[-].");
+      prm.declare_entry("Fluid velocity AMG smoothing",
+                        "both",
+                        Patterns::Selection("both|pre|post"),
+                        "Where the fluid velocity AMG smooths on each level: "
+                        "before and after the coarse correction, or only "
+                        "before or only after it (ML's <smoother: pre or "
+                        "post>).");
       prm.declare_entry(
         "Displacement AMG",
         "symmetric",
@@ -711,10 +721,11 @@ namespace impinge
       fluid_velocity_preconditioner = prm.get("Fluid velocity preconditioner");
       fluid_velocity_amg_smoother   = prm.get("Fluid velocity AMG smoother");
       fluid_velocity_amg_sweeps = prm.get_integer("Fluid velocity AMG sweeps");
-      displacement_amg          = prm.get("Displacement AMG");
-      direct_fallback           = prm.get_bool("Direct fallback");
-      keep_preconditioner       = prm.get_bool("Keep preconditioner");
-      displacement_coupling     = prm.get("Displacement coupling");
+      fluid_velocity_amg_smoothing = prm.get("Fluid velocity AMG smoothing");
+      displacement_amg             = prm.get("Displacement AMG");
+      direct_fallback              = prm.get_bool("Direct fallback");
+      keep_preconditioner          = prm.get_bool("Keep preconditioner");
+      displacement_coupling        = prm.get("Displacement coupling");
       prm.leave_subsection();
     }
 

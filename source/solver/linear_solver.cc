@@ -245,6 +245,9 @@ namespace impinge
         list.set("null space: dimension", rigid_body_modes.NumVectors());
         list.set("null space: vectors", rigid_body_modes.Values());
       }
+    if (fluid_velocity)
+      list.set("smoother: pre or post",
+               parameters.fluid_velocity_amg_smoothing);
     amg.initialize(A, list);
   }
 
@@ -710,7 +713,13 @@ namespace impinge
         pcout << "      linear: " << control.last_step() << " iterations, |r| "
               << control.last_value() << " (true " << residual.l2_norm()
               << ", target " << control.tolerance() << ", |b| "
-              << system_rhs.l2_norm() << ")" << std::endl;
+              << system_rhs.l2_norm() << "; |r|/|b| per block (v, u, p, phi):";
+        for (unsigned int k = 0; k < Layout::n_blocks; ++k)
+          {
+            const double b_k = system_rhs.block(k).l2_norm();
+            pcout << ' ' << (b_k > 0. ? residual.block(k).l2_norm() / b_k : 0.);
+          }
+        pcout << ")" << std::endl;
       }
     if (preconditioner_new)
       preconditioner_first_iterations = control.last_step();

@@ -1,3 +1,4 @@
+#include <deal.II/base/array_view.h>
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/utilities.h>
 
@@ -1293,18 +1294,66 @@ namespace impinge
     system_matrix.vmult(product, update);
     drop_constrained(product);
 
+    BlockVector backward(owned_partitioning, mpi_communicator);
+    const auto  print_ratios = [&](const double e) {
+      for (unsigned int b = 0; b < difference.n_blocks(); ++b)
+        {
+          const double scale = e * product.block(b).l2_norm();
+          pcout << ' '
+                << (scale > 0. ? difference.block(b).l2_norm() / scale : 0.);
+        }
+    };
     for (const double e : {1e-2, 1e-4, 1e-6})
       {
-        // -R(x + e dx) + R(x) + e J dx
+        // One-sided, -R(x + e dx) + R(x) + e J dx: it falls in proportion
+        // to e with an exact Jacobian, carrying the residual's curvature.
         rhs_change(e, update);
+        backward = difference;
         difference.add(e, product);
         pcout << "      jacobian check e " << e
               << " |dR - e J dx|/|e J dx| (v, u, p, phi):";
-        for (unsigned int b = 0; b < difference.n_blocks(); ++b)
+        print_ratios(e);
+        // Central, -(R(x + e dx) - R(x - e dx))/2 + e J dx: the curvature
+        // drops out. At the air film of the seed case the curvature is
+        // 1e-3 of e J dx at e = 1e-2 and the round-off of the stiff solid
+        // rows as large at the smaller e, so that the one-sided ratio does
+        // not fall with e; the central one is 2.5e-5 at e = 1e-2
+        // (doc/solver.md, section 8).
+        rhs_change(-e, update);
+        backward -= difference;
+        difference = backward;
+        difference *= 0.5;
+        difference.add(e, product);
+        pcout << "; central:";
+        print_ratios(e);
+        // The velocity rows apart: in fluid cells only, on the interface,
+        // and inside the solid, where the stiff elastic terms set the
+        // round-off of the difference.
+        if (has_fluid && has_solid)
           {
-            const double scale = e * product.block(b).l2_norm();
-            pcout << ' '
-                  << (scale > 0. ? difference.block(b).l2_norm() / scale : 0.);
+            double local[6] = {0., 0., 0., 0., 0., 0.};
+            for (const auto i : owned_partitioning[Layout::velocity_block])
+              {
+                const unsigned int k = locally_relevant.index_within_set(i);
+                const unsigned int group =
+                  (load_dof[k] & LoadDof::interface) != 0 ? 2 :
+                  solid_dof[k] != 0                       ? 4 :
+                                                            0;
+                const double r = difference.block(Layout::velocity_block)(i);
+                const double j = e * product.block(Layout::velocity_block)(i);
+                local[group] += r * r;
+                local[group + 1] += j * j;
+              }
+            double global[6];
+            Utilities::MPI::sum(ArrayView<const double>(local, 6),
+                                mpi_communicator,
+                                ArrayView<double>(global, 6));
+            pcout << " v rows in fluid / interface / solid:";
+            for (const unsigned int k : {0u, 2u, 4u})
+              pcout << ' '
+                    << (global[k + 1] > 0. ?
+                          std::sqrt(global[k] / global[k + 1]) :
+                          0.);
           }
         system_rhs = difference;
         print_largest();

@@ -354,6 +354,9 @@ namespace impinge
        * stalled FGMRES, and a second sweep costs more than the iterations
        * it saves (doc/solver.md, section 8). */
       unsigned int fluid_velocity_amg_sweeps = 1;
+      /** Where the velocity AMG smooths on each level: "both" (before and
+       * after the coarse correction), "pre" or "post". */
+      std::string fluid_velocity_amg_smoothing = "both";
       /** Block factorisation over the (phi, p, v) and u blocks:
        * "triangular" leaves the fluid rows' dependence on u (the ALE
        * geometry terms) out; "full" adds the back substitution for it. */
