@@ -644,10 +644,12 @@ namespace impinge
                         "The block is dominated by rho M / dt and convection "
                         "at Courant numbers near 1. AMG needs up to half the "
                         "FGMRES iterations of ILU(0) at twice the cost per "
-                        "iteration; in the seed cases at <Relative "
-                        "tolerance> 1e-3 its Newton updates leave the "
-                        "pressure behind and the runs take 1.2-2.1 times as "
-                        "long, at 1e-5 1.0-1.13 times (doc/solver.md).");
+                        "iteration; in the seed cases, with two sweeps at "
+                        "<Relative tolerance> 1e-3, its Newton updates leave "
+                        "the pressure behind and the runs take 1.2-2.1 times "
+                        "as long, at 1e-5 1.0-1.13 times; with one sweep at "
+                        "1e-3 1.0 times at R/32 and 1.13 times over the fine "
+                        "case file's first 116 steps (doc/solver.md).");
       prm.declare_entry("Fluid velocity AMG smoother",
                         "symmetric Gauss-Seidel",
                         Patterns::Selection(
