@@ -634,22 +634,31 @@ namespace impinge
                         "ML smoother sweeps per level of the displacement "
                         "and pressure AMGs [-] (the fluid velocity AMG has "
                         "its own, <Fluid velocity AMG sweeps>).");
-      prm.declare_entry("Fluid velocity preconditioner",
-                        "ilu",
-                        Patterns::Selection("ilu|amg"),
-                        "Inner preconditioner of the velocity block when the "
-                        "mesh has fluid cells: ILU(0), or ML AMG (smoothed "
-                        "aggregation over all couplings, aggregation "
-                        "threshold 0, with <Fluid velocity AMG smoother>). "
-                        "The block is dominated by rho M / dt and convection "
-                        "at Courant numbers near 1. AMG needs up to half the "
-                        "FGMRES iterations of ILU(0) at twice the cost per "
-                        "iteration; in the seed cases, with two sweeps at "
-                        "<Relative tolerance> 1e-3, its Newton updates leave "
-                        "the pressure behind and the runs take 1.2-2.1 times "
-                        "as long, at 1e-5 1.0-1.13 times; with one sweep at "
-                        "1e-3 1.0 times at R/32 and 1.13 times over the fine "
-                        "case file's first 116 steps (doc/solver.md).");
+      prm.declare_entry(
+        "Fluid velocity preconditioner",
+        "auto",
+        Patterns::Selection("auto|ilu|amg"),
+        "Inner preconditioner of the velocity block when the mesh has fluid "
+        "cells: ILU(0), ML AMG (smoothed aggregation over all couplings, "
+        "aggregation threshold 0, with <Fluid velocity AMG smoother>), or "
+        "auto: the AMG where the largest cell diffusion number nu dt / h^2 "
+        "of the fluid (nu the larger kinematic viscosity of the two phases, "
+        "h the smallest vertex distance of a fluid cell) reaches <Fluid "
+        "velocity AMG diffusion number>, ILU(0) below, chosen at each "
+        "set-up of the preconditioner. Below it rho M / dt dominates the "
+        "block and ILU(0) takes less time (seed cases: the AMG 1.0-1.13 "
+        "times as long); above it the viscous part does, ILU(0)'s "
+        "iterations grow under refinement and the AMG's do not (Turek-Hron "
+        "CFD3 at level 3, diffusion number 10: the AMG in 0.61 times the "
+        "time; doc/solver.md, section 8).");
+      prm.declare_entry(
+        "Fluid velocity AMG diffusion number",
+        "3",
+        Patterns::Double(0.),
+        "Threshold of <Fluid velocity preconditioner> = auto [-]: the AMG "
+        "from this cell diffusion number nu dt / h^2 on. In Turek-Hron CFD3 "
+        "the two take the same time near 2.7 (the AMG 1.04 times ILU(0)'s time "
+        "at 2.5, 0.61 times at 10; doc/solver.md, section 8).");
       prm.declare_entry("Fluid velocity AMG smoother",
                         "symmetric Gauss-Seidel",
                         Patterns::Selection(
@@ -721,7 +730,9 @@ namespace impinge
       amg_threshold                 = prm.get_double("AMG threshold");
       amg_smoother_sweeps           = prm.get_integer("AMG smoother sweeps");
       fluid_velocity_preconditioner = prm.get("Fluid velocity preconditioner");
-      fluid_velocity_amg_smoother   = prm.get("Fluid velocity AMG smoother");
+      fluid_velocity_amg_diffusion_number =
+        prm.get_double("Fluid velocity AMG diffusion number");
+      fluid_velocity_amg_smoother = prm.get("Fluid velocity AMG smoother");
       fluid_velocity_amg_sweeps = prm.get_integer("Fluid velocity AMG sweeps");
       fluid_velocity_amg_smoothing = prm.get("Fluid velocity AMG smoothing");
       displacement_amg             = prm.get("Displacement AMG");

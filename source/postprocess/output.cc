@@ -881,6 +881,12 @@ namespace impinge
     if (s.kept_preconditioners > 0)
       pcout << "\n  " << s.kept_preconditioners
             << " steps solved with the preconditioner of an earlier step";
+    if (s.velocity_ilu_setups + s.velocity_amg_setups > 0)
+      pcout << "\n  velocity block preconditioner: ILU(0) in "
+            << s.velocity_ilu_setups << ", AMG in " << s.velocity_amg_setups
+            << " set-ups (cell diffusion number nu dt / h^2 "
+            << s.min_fluid_diffusion_number << " to "
+            << s.max_fluid_diffusion_number << ")";
     if (s.coupling_iterations > 0)
       pcout << "\n  partitioned coupling: " << s.coupling_iterations
             << " fluid-solid iterations (max " << s.max_coupling_per_step

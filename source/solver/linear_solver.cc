@@ -1,3 +1,4 @@
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
 #include <deal.II/dofs/dof_tools.h>
@@ -12,10 +13,12 @@
 #include <deal.II/lac/trilinos_sparsity_pattern.h>
 #include <deal.II/lac/vector.h>
 
+#include <impinge/geometry/mesh.h>
 #include <impinge/solver/block_preconditioner.h>
 #include <impinge/solver/simulator.h>
 
 #include <algorithm>
+#include <limits>
 
 #include <Amesos.h>
 #include <Amesos_BaseSolver.h>
@@ -88,7 +91,8 @@ namespace impinge
     const double                          dt,
     const IndexSet                       *mesh_rows,
     const bool                            back_substitution,
-    const bool                            displacement_prescribed)
+    const bool                            displacement_prescribed,
+    const bool                            velocity_amg)
     : J(J)
     , quasi_static(quasi_static)
     , parameters(parameters)
@@ -159,7 +163,7 @@ namespace impinge
               }
           }
         // Convection makes the fluid's velocity block nonsymmetric.
-        use_ilu_v = fluid && parameters.fluid_velocity_preconditioner == "ilu";
+        use_ilu_v = fluid && !velocity_amg;
         if (use_ilu_v)
           ilu_v.initialize(Avv);
         else
@@ -582,6 +586,20 @@ namespace impinge
     update.compress(VectorOperation::insert);
   }
 
+  double
+  Simulator::fluid_diffusion_number(const double dt) const
+  {
+    const auto  &f  = prm.fluid;
+    const double nu = std::max(f.liquid_viscosity / f.liquid_density,
+                               f.gas_viscosity / f.gas_density);
+    double       h  = std::numeric_limits<double>::max();
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->is_locally_owned() && !Geometry::is_solid(cell))
+        h = std::min(h, cell->minimum_vertex_distance());
+    h = Utilities::MPI::min(h, mpi_communicator);
+    return nu * dt / (h * h);
+  }
+
   unsigned int
   Simulator::solve_linear_system(const double dt, BlockVector &update)
   {
@@ -614,6 +632,33 @@ namespace impinge
         all_constrained =
           Utilities::MPI::min(all_constrained ? 1 : 0, mpi_communicator) == 1;
 
+        // The velocity block's preconditioner: ILU(0) where rho M / dt
+        // dominates it, the AMG where the viscous part does.
+        bool velocity_amg = ls.fluid_velocity_preconditioner == "amg";
+        if (has_fluid)
+          {
+            const double diffusion = fluid_diffusion_number(dt);
+            stats.min_fluid_diffusion_number =
+              std::min(stats.min_fluid_diffusion_number, diffusion);
+            stats.max_fluid_diffusion_number =
+              std::max(stats.max_fluid_diffusion_number, diffusion);
+            if (ls.fluid_velocity_preconditioner == "auto")
+              {
+                velocity_amg =
+                  diffusion >= ls.fluid_velocity_amg_diffusion_number;
+                if (velocity_amg_choice != (velocity_amg ? 1 : 0))
+                  pcout << "velocity block: "
+                        << (velocity_amg ? "AMG" : "ILU(0)")
+                        << " (cell diffusion number nu dt / h^2 = " << diffusion
+                        << (velocity_amg ? " >= " : " < ")
+                        << ls.fluid_velocity_amg_diffusion_number << ")"
+                        << std::endl;
+                velocity_amg_choice = velocity_amg ? 1 : 0;
+              }
+            ++(velocity_amg ? stats.velocity_amg_setups :
+                              stats.velocity_ilu_setups);
+          }
+
         preconditioner.reset();
         preconditioner = std::make_unique<BlockPreconditioner>(
           system_matrix,
@@ -628,7 +673,8 @@ namespace impinge
           has_fluid && has_solid ? &mesh_rows : nullptr,
           // Only a moving fluid mesh makes the fluid rows depend on u.
           ls.displacement_coupling == "full" && prm.fluid.mesh_motion != "none",
-          all_constrained);
+          all_constrained,
+          velocity_amg);
         preconditioner_is_current = true;
         preconditioner_dt         = dt;
         preconditioner_keepable   = step_is_whole_system;

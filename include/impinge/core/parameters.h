@@ -341,8 +341,14 @@ namespace impinge
       unsigned int gmres_restart       = 100;
       double       amg_threshold       = 0.02;
       unsigned int amg_smoother_sweeps = 4;
-      /** Inner solver on the velocity block when there is fluid. */
-      std::string fluid_velocity_preconditioner = "ilu"; ///< ilu|amg
+      /** Inner solver on the velocity block when there is fluid. auto:
+       * the AMG where the largest cell diffusion number nu dt / h^2 of the
+       * fluid reaches fluid_velocity_amg_diffusion_number, ILU(0) below
+       * (the block dominated by rho M / dt, which ILU(0) solves at half
+       * the AMG's cost per iteration; doc/solver.md, section 8). */
+      std::string fluid_velocity_preconditioner = "auto"; ///< auto|ilu|amg
+      /** Threshold of the auto choice [-]. */
+      double fluid_velocity_amg_diffusion_number = 3.;
       /** ML smoother of the fluid velocity AMG (classical smoothed
        * aggregation). The block is rho M / dt plus convection at cell
        * Courant numbers near 1, which Chebyshev, tuned to a symmetric

@@ -79,6 +79,9 @@ namespace impinge
      *        coupling = full).
      * @param displacement_prescribed  every displacement DoF is
      *        constrained: its block is diagonal and gets Jacobi.
+     * @param velocity_amg  with fluid cells, ML AMG on the velocity block
+     *        instead of ILU(0) (<Fluid velocity preconditioner>, chosen by
+     *        the caller where it is auto).
      */
     BlockPreconditioner(
       const BlockMatrix                            &J,
@@ -92,7 +95,8 @@ namespace impinge
       double                                        dt                = 1.,
       const dealii::IndexSet                       *mesh_rows         = nullptr,
       bool                                          back_substitution = false,
-      bool displacement_prescribed                                    = false);
+      bool displacement_prescribed                                    = false,
+      bool velocity_amg                                               = false);
 
     void
     vmult(BlockVector &dst, const BlockVector &src) const;

@@ -394,6 +394,17 @@ namespace impinge
     /** Solve J dx = -R; returns the Krylov iterations (0 for direct). */
     unsigned int
     solve_linear_system(double dt, BlockVector &update);
+
+    /**
+     * The largest cell diffusion number nu dt / h^2 of the fluid [-]: nu the
+     * larger of the two phases' kinematic viscosities mu / rho, h the
+     * smallest vertex distance of a fluid cell, over all ranks. Above about
+     * 3 the viscous part of the velocity block outweighs rho M / dt in the
+     * smallest cells, and ILU(0) loses to the AMG (doc/solver.md, section 8,
+     * *Which velocity preconditioner*).
+     */
+    double
+    fluid_diffusion_number(double dt) const;
     /** Solve J dx = -R with <Linear solver/Direct solver> (the monolithic
      * copy of the block Jacobian). */
     void
@@ -528,6 +539,10 @@ namespace impinge
      * step, which is then on trial (cleared when a solve renews it); the
      * run's statistics count these steps. */
     bool kept_preconditioner = false;
+    /** The velocity block's preconditioner of the last set-up with fluid
+     * cells under <Fluid velocity preconditioner> = auto: -1 none yet, 0
+     * ILU(0), 1 AMG; a change is announced on the terminal. */
+    int velocity_amg_choice = -1;
     /** <Linear solver/Keep preconditioner>: may the preconditioner set up
      * in an earlier step on this mesh serve a step of size dt? Yes while
      * it was set up for the whole system and dt is within 10 % of its
