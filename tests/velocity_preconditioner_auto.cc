@@ -12,14 +12,20 @@
 // and FGMRES counts and point values); with the threshold above the larger
 // every set-up takes ILU(0) and the run repeats the one with `ilu`; with
 // the threshold between them one run takes both; and the preconditioners
-// reach the same state to 1e-6 of its scale.
+// reach the same state to 1e-6 of its scale. The counts survive a
+// checkpoint: the run between, stopped after its first step and resumed,
+// reports those of the run straight through, and a checkpoint written
+// before the counts were added still resumes, counting from the resume.
 
 #include <deal.II/base/mpi.h>
 
 #include <impinge/solver/simulator.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include "tests.h"
 
@@ -29,7 +35,10 @@ using namespace impinge;
 namespace
 {
   impinge_tests::DropRun
-  run(const std::string &velocity, const double threshold = 2.)
+  run(const std::string &velocity,
+      const double       threshold = 2.,
+      const std::string &rest      = "",
+      const std::string &directory = "velocity_preconditioner_auto")
   {
     std::ostringstream option;
     option << std::setprecision(17)
@@ -38,9 +47,9 @@ namespace
            << "\n  set Fluid velocity AMG diffusion number = " << threshold
            << "\n  set Relative tolerance = 1e-10\nend\n"
            << "subsection Newton\n  set Relative residual tolerance = 1e-10\n"
-           << "end\n";
-    return impinge_tests::run_drop_with_points(option.str(),
-                                               "velocity_preconditioner_auto");
+           << "end\n"
+           << rest;
+    return impinge_tests::run_drop_with_points(option.str(), directory);
   }
 
   bool
@@ -113,6 +122,61 @@ main(int argc, char **argv)
                                 s.velocity_ilu_setups)
       << '\n';
   impinge_tests::compare_drop_runs(out, between, ilu);
+
+  // The counts go through a checkpoint: the same run stopped after its
+  // first step and resumed reports the set-ups and diffusion numbers of
+  // the whole run, the projection's among them.
+  const double middle = std::sqrt(projection * step);
+  run("auto",
+      middle,
+      "subsection Time stepping\n  set End time = 0.02\nend\n"
+      "subsection Output\n  set Checkpoint interval = 1\nend\n");
+  // A checkpoint of the layout before the counts were added: the same
+  // without its last four entries.
+  const std::string older = "velocity_preconditioner_auto_older_checkpoint";
+  if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    {
+      std::filesystem::remove_all(older);
+      std::filesystem::copy("velocity_preconditioner_auto",
+                            older,
+                            std::filesystem::copy_options::recursive);
+      const std::string        state = older + "/checkpoint/state.txt";
+      std::vector<std::string> lines;
+      {
+        std::ifstream in(state);
+        for (std::string line; std::getline(in, line);)
+          lines.push_back(line);
+      }
+      std::ofstream file(state);
+      for (unsigned int i = 0; i + 4 < lines.size(); ++i)
+        file << lines[i] << '\n';
+    }
+  MPI_Barrier(MPI_COMM_WORLD);
+  const auto resumed =
+    run("auto", middle, "subsection Output\n  set Resume = true\nend\n");
+  const auto &r = resumed.stats, &b = between.stats;
+  out << "stopped after step 1 and resumed: " << r.steps << " steps, "
+      << r.velocity_ilu_setups << " ILU(0) and " << r.velocity_amg_setups
+      << " AMG set-ups, diffusion numbers those of the straight run: "
+      << impinge_tests::check(
+           r.steps == b.steps &&
+           r.velocity_ilu_setups == b.velocity_ilu_setups &&
+           r.velocity_amg_setups == b.velocity_amg_setups &&
+           close(r.min_fluid_diffusion_number, b.min_fluid_diffusion_number) &&
+           close(r.max_fluid_diffusion_number, b.max_fluid_diffusion_number))
+      << '\n';
+  const auto from_older =
+    run("auto", middle, "subsection Output\n  set Resume = true\nend\n", older);
+  out << "resumed from a checkpoint without the counts: "
+      << from_older.stats.steps << " steps, the counts from the resume on ("
+      << from_older.stats.velocity_ilu_setups << " ILU(0) and "
+      << from_older.stats.velocity_amg_setups
+      << " AMG set-ups), the same state: "
+      << impinge_tests::check(from_older.stats.steps == b.steps &&
+                              from_older.stats.velocity_ilu_setups == 0 &&
+                              from_older.stats.velocity_amg_setups == 1 &&
+                              from_older.points == resumed.points)
+      << '\n';
 
   out << "amg against ilu:\n";
   impinge_tests::compare_drop_runs(out, amg, ilu);

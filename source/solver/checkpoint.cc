@@ -126,6 +126,23 @@ namespace impinge
         (*this)(name + '_' + std::to_string(i), v[i]);
     }
 
+    /** Whether the next entry is named @p name (always when writing): for
+     * entries appended to the layout, which the checkpoints of earlier
+     * versions end without. The read position is left where it was. */
+    bool
+    has_next(const std::string &name) const
+    {
+      if (in == nullptr)
+        return true;
+      const auto  position = in->tellg();
+      std::string line;
+      const bool  found =
+        std::getline(*in, line) && line.substr(0, line.find(' ')) == name;
+      in->clear();
+      in->seekg(position);
+      return found;
+    }
+
     /** Stop a read at once when the file's layout @p found is not
      * @p expected: the entries after it follow another list. */
     void
@@ -251,6 +268,15 @@ namespace impinge
       a("time_of_max_rise_velocity", s.time_of_max_rise_velocity);
       a("min_circularity", s.min_circularity);
       a("time_of_min_circularity", s.time_of_min_circularity);
+      // Appended later: a checkpoint without them resumes with the counts
+      // from zero.
+      if (a.has_next("velocity_ilu_setups"))
+        {
+          a("velocity_ilu_setups", s.velocity_ilu_setups);
+          a("velocity_amg_setups", s.velocity_amg_setups);
+          a("min_fluid_diffusion_number", s.min_fluid_diffusion_number);
+          a("max_fluid_diffusion_number", s.max_fluid_diffusion_number);
+        }
     }
 
     /** The checkpoint's folder names in <Output/Directory>. */

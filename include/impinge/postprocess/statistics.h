@@ -112,8 +112,7 @@ namespace impinge
     unsigned int kept_preconditioners = 0;
     /** Set-ups of the block preconditioner with fluid cells, by the
      * velocity block's preconditioner, and the smallest and largest cell
-     * diffusion number nu dt / h^2 they saw [-]. Counted since the run
-     * started or resumed (not in checkpoints). */
+     * diffusion number nu dt / h^2 they saw [-]. */
     unsigned int velocity_ilu_setups = 0, velocity_amg_setups = 0;
     double       min_fluid_diffusion_number = 1e300;
     double       max_fluid_diffusion_number = 0.;
