@@ -110,7 +110,8 @@ main(int argc, char **argv)
       << ", the run of ilu: " << impinge_tests::check(same_run(above, ilu))
       << '\n';
 
-  const auto between = run("auto", std::sqrt(projection * step));
+  const double middle  = std::sqrt(projection * step);
+  const auto   between = run("auto", middle);
   out << "auto, threshold between them: ILU(0) for the projection, AMG for "
          "the steps, "
       << between.stats.velocity_ilu_setups << " ILU(0) and "
@@ -126,7 +127,6 @@ main(int argc, char **argv)
   // The counts go through a checkpoint: the same run stopped after its
   // first step and resumed reports the set-ups and diffusion numbers of
   // the whole run, the projection's among them.
-  const double middle = std::sqrt(projection * step);
   run("auto",
       middle,
       "subsection Time stepping\n  set End time = 0.02\nend\n"
