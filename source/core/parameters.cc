@@ -646,8 +646,8 @@ namespace impinge
         "h the smallest vertex distance of a fluid cell) reaches <Fluid "
         "velocity AMG diffusion number>, ILU(0) below, chosen at each "
         "set-up of the preconditioner. Below it rho M / dt dominates the "
-        "block and ILU(0) takes less time (seed cases: the AMG 1.0-1.13 "
-        "times as long); above it the viscous part does, ILU(0)'s "
+        "block and ILU(0) takes as long or less (seed cases: the AMG "
+        "0.95-1.17 times as long); above it the viscous part does, ILU(0)'s "
         "iterations grow under refinement and the AMG's do not (Turek-Hron "
         "CFD3 at level 3, diffusion number 10: the AMG in 0.61 times the "
         "time; doc/solver.md, section 8).");
