@@ -22,6 +22,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -1544,12 +1545,19 @@ namespace impinge
               cfl_control ?
                 std::max(ts.minimum_time_step, ts.maximum_time_step / 1024.) :
                 ts.time_step / 64.;
+            // Times of nanoseconds need significant digits, not the six
+            // decimals of std::to_string.
+            const auto seconds = [](const double t) {
+              std::ostringstream s;
+              s << std::setprecision(6) << t;
+              return s.str();
+            };
             AssertThrow(dt_step > floor,
                         ExcMessage(
                           "Step " + std::to_string(step_number + 1) +
-                          " (t = " + std::to_string(current_time) +
+                          " (t = " + seconds(current_time) +
                           " s) failed: " + step_failure +
-                          ", even with dt cut to " + std::to_string(floor) +
+                          ", even with dt cut to " + seconds(floor) +
                           " s (1/64 of <Time stepping/Time step>, or the "
                           "CFL-controlled minimum). The earlier results in <" +
                           prm.output.directory + "> are complete."));

@@ -477,9 +477,10 @@ namespace impinge
 
     /**
      * Flux of the interface regularisation (conservative phase field):
-     * gamma (epsilon grad phi - phi (1 - phi) n), with the unit normal @p n
+     * gamma (epsilon grad phi + phi (1 - phi) n), with the unit normal @p n
      * (pointing out of the liquid, -grad phi / |grad phi|, taken from the
-     * previous time level). Its divergence vanishes on the profile above.
+     * previous time level). It vanishes on the profile above, where
+     * epsilon |grad phi| = phi (1 - phi).
      */
     template <typename Number>
     Tensor<1, dim, Number>
