@@ -15,7 +15,9 @@
 # wall pressure, interface pressure, compressive sigma_zz and von Mises
 # stress (the last three with a solid), each also relative to the run at the
 # smallest CFL number; then the same peaks up to t* = 0.05, the seed's
-# range. Nothing here is part of the test suite; the figures go
+# range; then the wall pressure at t* = 0, 0.01, 0.03, 0.05 and sigma_zz at
+# t* = 0.03 (linear in time between the steps), the histories to compare
+# where the peaks are one-step jumps. Nothing here is part of the test suite; the figures go
 # into doc/coupling.md.
 set -e
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
@@ -68,6 +70,16 @@ def read(name):
         rows = list(csv.DictReader(f))
     d["largest_newton"] = max(int(r["newton_iterations"]) for r in rows)
     d["cfl"] = name.rsplit("_cfl", 1)[1]
+    times = [float(r["t_star"]) for r in rows]
+    d["history"] = {}
+    for column, at in [("max_wall_pressure", t) for t in (0., 0.01, 0.03, 0.05)] \
+            + [("max_sigma_zz", 0.03)]:
+        if rows[0].get(column) and times[0] <= at <= times[-1]:
+            k = next(i for i, t in enumerate(times) if t >= at)
+            lo, hi = max(k - 1, 0), k
+            w = 0. if hi == lo else (at - times[lo]) / (times[hi] - times[lo])
+            d["history"][column, at] = (1 - w) * float(rows[lo][column]) \
+                + w * float(rows[hi][column])
     for limit in (None, 0.05):
         for p in peaks:
             values = [(float(r[p]), float(r["t_star"])) for r in rows
@@ -93,4 +105,12 @@ for limit in (None, 0.05):
         print(f"| {d['cfl']} | {int(d['steps'])} | {int(d['newton'])} "
               f"({d['largest_newton']}) | {int(d['linear'])} | {d['wall']:.1f} | "
               + " | ".join(cells) + " |")
+keys = [k for k in finest["history"] if finest["history"][k] > 0]
+print("\nat fixed t* (MPa)")
+print("| CFL | " + " | ".join(f"{c}({t:g})" for c, t in keys) + " |")
+print("|---" * (1 + len(keys)) + "|")
+for d in runs:
+    print(f"| {d['cfl']} | " + " | ".join(
+        f"{d['history'][k] / 1e6:.2f}" if k in d["history"] else "-" for k in keys)
+        + " |")
 PY
