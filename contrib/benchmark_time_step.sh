@@ -39,7 +39,7 @@ for cfl in $cfls; do
       "$IMPINGE_ROOT/prm/$case_name.prm" > "$name.prm"
   if [ -n "$LEVEL" ]; then
     sed -i -e "s/set Maximum level\( *\)= .*/set Maximum level\1= $LEVEL/" \
-        -e "s/\(31.25e-6, \)[0-9]/\1$LEVEL/" "$name.prm"
+        -e "s/\(31.25e-6, \)[0-9]*$/\1$LEVEL/" "$name.prm"
   fi
   printf 'subsection Time stepping\n  set CFL number = %s\n' "$cfl" >> "$name.prm"
   [ -n "$END_TIME" ] && printf '  set End time = %s\n' "$END_TIME" >> "$name.prm"

@@ -17,6 +17,9 @@
 // The error is measured in all, per block against the block's own norm (the
 // phase field's and the pressure's rows are small next to the velocity's)
 // and on the rows of the open boundary's DoFs, where the face terms enter.
+// The SUPG run is repeated with grad-div stabilisation (<Fluid/Grad-div> =
+// 1, as the droplet case files set it), whose coefficient
+// mu + rho |a| h depends on phi and v.
 // The SUPG run is repeated on a rigid substrate with a fixed mesh, where
 // the fluid cells are linearised in v, p and phi only (their displacement
 // DoFs are all fixed at zero): the reduced Jacobian must pass the same check.
@@ -39,10 +42,12 @@ namespace
         const bool curvature,
         const bool stiffened,
         const bool do_nothing,
-        const bool rigid)
+        const bool rigid,
+        const bool grad_div)
   {
     std::ostringstream fluid;
     fluid << "  set SUPG = " << (supg ? "true" : "false")
+          << "\n  set Grad-div = " << (grad_div ? 1 : 0)
           << "\n  set Surface force = " << (curvature ? "curvature" : "stress")
           << "\n  set Mesh size exponent = " << (stiffened ? 2 : 1)
           << "\n  set Mesh Jacobian exponent = " << (stiffened ? 2 : 0)
@@ -68,18 +73,20 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   auto                            &out = impinge_tests::output();
   for (const bool axi : {false, true})
-    for (const auto &[supg, curvature, stiffened, do_nothing, rigid] :
-         {std::tuple(false, false, false, false, false),
-          std::tuple(false, false, false, true, false),
-          std::tuple(true, false, false, false, false),
-          std::tuple(true, true, false, false, false),
-          std::tuple(true, false, true, false, false),
-          std::tuple(true, false, false, false, true)})
+    for (const auto &[supg, curvature, stiffened, do_nothing, rigid, grad_div] :
+         {std::tuple(false, false, false, false, false, false),
+          std::tuple(false, false, false, true, false, false),
+          std::tuple(true, false, false, false, false, false),
+          std::tuple(true, true, false, false, false, false),
+          std::tuple(true, false, true, false, false, false),
+          std::tuple(true, false, false, false, false, true),
+          std::tuple(true, false, false, false, true, false)})
       {
         Parameters::All  parameters;
         ParameterHandler prm;
         parameters.read_from_string(
-          input(axi, supg, curvature, stiffened, do_nothing, rigid), prm);
+          input(axi, supg, curvature, stiffened, do_nothing, rigid, grad_div),
+          prm);
         Simulator sim(parameters, MPI_COMM_WORLD);
         sim.run();
         const JacobianError error = sim.jacobian_error(0.02, 0.1, 1e-3);
@@ -88,6 +95,7 @@ main(int argc, char **argv)
             << (curvature ? ", curvature force" : "")
             << (stiffened ? ", Jacobian-stiffened mesh" : "")
             << (do_nothing ? ", do-nothing outflow" : "")
+            << (grad_div ? ", grad-div" : "")
             << (rigid ? ", rigid substrate and fixed mesh" : "")
             << ": |J d - FD| / |J d| below 1e-6 in all, in the v, u, p, phi "
                "blocks and on the open boundary: "
