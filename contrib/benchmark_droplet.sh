@@ -28,14 +28,8 @@ run_case()
   local level="$1" ratio="$2" name="${case_name}_level${1}_ratio${2}"
   local rho_g
   rho_g=$(/usr/bin/python3 -c "print(998.2 / $ratio)")
-  sed -e "s/set Maximum level              = 5/set Maximum level              = $level/" \
-      -e "s/31.25e-6, 5/31.25e-6, $level/" \
-      -e "s/set Gas density      = 1.225/set Gas density      = $rho_g/" \
-      -e "s#output/$case_name/summary.txt##" \
-      -e "s#output/$case_name#$name#" \
-      -e "s/set Profile times  = .*/set Profile times  =/" \
-      -e "s/set Time interval  = 5e-8/set Time interval  = 0/" \
-      "$IMPINGE_ROOT/prm/$case_name.prm" > "$name.prm"
+  impinge_benchmark_prm "$case_name" "$name" "$level"
+  sed -i "s/set Gas density      = 1.225/set Gas density      = $rho_g/" "$name.prm"
   printf 'subsection Time stepping\n  set Maximum number of steps = %s\nend\n' "$steps" >> "$name.prm"
   printf 'subsection Output\n  set Progress = false\nend\n' >> "$name.prm"
   local start end line

@@ -17,8 +17,8 @@
 # smallest CFL number; then the same peaks up to t* = 0.05, the seed's
 # range; then the wall pressure at t* = 0, 0.01, 0.03, 0.05 and sigma_zz at
 # t* = 0.03 (linear in time between the steps), the histories to compare
-# where the peaks are one-step jumps. Nothing here is part of the test suite; the figures go
-# into doc/coupling.md.
+# where the peaks are one-step jumps. Nothing here is part of the test
+# suite; the figures go into doc/coupling.md.
 set -e
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 cfls="${1:-0.5 0.25 0.125}"
@@ -32,15 +32,7 @@ names=()
 for cfl in $cfls; do
   name="${case_name}${LEVEL:+_level$LEVEL}${SCHEME:+_$SCHEME}_cfl$cfl"
   names+=("$name")
-  sed -e "s#output/$case_name/summary.txt##" \
-      -e "s#output/$case_name#$name#" \
-      -e "s/set Profile times  = .*/set Profile times  =/" \
-      -e "s/set Time interval  = .*/set Time interval  = 0/" \
-      "$IMPINGE_ROOT/prm/$case_name.prm" > "$name.prm"
-  if [ -n "$LEVEL" ]; then
-    sed -i -e "s/set Maximum level\( *\)= .*/set Maximum level\1= $LEVEL/" \
-        -e "s/\(31.25e-6, \)[0-9]*$/\1$LEVEL/" "$name.prm"
-  fi
+  impinge_benchmark_prm "$case_name" "$name" "$LEVEL"
   printf 'subsection Time stepping\n  set CFL number = %s\n' "$cfl" >> "$name.prm"
   [ -n "$END_TIME" ] && printf '  set End time = %s\n' "$END_TIME" >> "$name.prm"
   [ -n "$SCHEME" ] && printf '  set Scheme = %s\n' "$SCHEME" >> "$name.prm"

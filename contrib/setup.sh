@@ -38,6 +38,24 @@ impinge_build()
   echo "impinge: built $IMPINGE_BUILD/impinge"
 }
 
+# Copy prm/CASE.prm to NAME.prm for a benchmark run: output into the folder
+# NAME, no summary file, no profiles, no VTU; with LEVEL, the case's maximum
+# refinement level and the level of its refinement region (the droplet case
+# files' one region, whose line ends with its level).
+# Usage: impinge_benchmark_prm CASE NAME [LEVEL]
+impinge_benchmark_prm()
+{
+  local case_name="$1" name="$2" level="$3"
+  sed -e "s#output/$case_name/summary.txt##" \
+      -e "s#output/$case_name#$name#" \
+      -e "s/set Profile times  = .*/set Profile times  =/" \
+      -e "s/set Time interval  = .*/set Time interval  = 0/" \
+      "$IMPINGE_ROOT/prm/$case_name.prm" > "$name.prm" || return 1
+  [ -z "$level" ] && return 0
+  sed -i -e "s/set Maximum level\( *\)= .*/set Maximum level\1= $level/" \
+      -e "s/\(31.25e-6, \)[0-9]*$/\1$level/" "$name.prm"
+}
+
 # Open MPI refuses to start as root unless told.
 if [ "$(id -u)" -eq 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1
